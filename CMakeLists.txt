@@ -1,0 +1,66 @@
+cmake_minimum_required(VERSION 3.25)
+project(pgolog VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+option(PGOLOG_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+if(PGOLOG_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow)
+
+find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
+find_package(nlohmann_json REQUIRED)
+find_package(fmt REQUIRED)
+find_package(Threads REQUIRED)
+find_package(Catch2 REQUIRED)
+find_library(LIBEDIT_LIBRARY NAMES edit)
+find_path(LIBEDIT_INCLUDE_DIR NAMES histedit.h)
+
+# The prelude (stdlib/*.pg) is embedded in the binary as a string.
+file(GLOB PGOLOG_STDLIB CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/stdlib/*.pg)
+set(PRELUDE_CPP ${CMAKE_BINARY_DIR}/generated/prelude_text.cpp)
+add_custom_command(
+  OUTPUT ${PRELUDE_CPP}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${PRELUDE_CPP} -DSRC_DIR=${CMAKE_SOURCE_DIR}/stdlib
+          -P ${CMAKE_SOURCE_DIR}/scripts/embed_stdlib.cmake
+  DEPENDS ${PGOLOG_STDLIB} ${CMAKE_SOURCE_DIR}/scripts/embed_stdlib.cmake
+  COMMENT "Embedding stdlib/*.pg")
+
+# Grammar: X3 rules split across translation units (grammar/*.cpp).
+file(GLOB PGOLOG_GRAMMAR_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/grammar/*.cpp)
+add_library(pgolog_grammar STATIC ${PGOLOG_GRAMMAR_SRC})
+target_include_directories(pgolog_grammar PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/interpreter)
+target_link_libraries(pgolog_grammar PUBLIC Boost::boost)
+
+file(GLOB_RECURSE PGOLOG_CORE_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/interpreter/*.cpp)
+list(FILTER PGOLOG_CORE_SRC EXCLUDE REGEX "interpreter/cli/")
+add_library(pgolog_core STATIC ${PGOLOG_CORE_SRC} ${PRELUDE_CPP})
+target_include_directories(pgolog_core PUBLIC ${CMAKE_SOURCE_DIR}/interpreter ${CMAKE_SOURCE_DIR})
+target_link_libraries(pgolog_core PUBLIC pgolog_grammar Boost::boost nlohmann_json::nlohmann_json fmt::fmt Threads::Threads)
+
+file(GLOB PGOLOG_CLI_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/interpreter/cli/*.cpp)
+add_executable(pgolog ${PGOLOG_CLI_SRC})
+target_link_libraries(pgolog PRIVATE pgolog_core Boost::program_options)
+if(LIBEDIT_LIBRARY AND LIBEDIT_INCLUDE_DIR)
+  target_include_directories(pgolog PRIVATE ${LIBEDIT_INCLUDE_DIR})
+  target_link_libraries(pgolog PRIVATE ${LIBEDIT_LIBRARY})
+  target_compile_definitions(pgolog PRIVATE PGOLOG_HAVE_LIBEDIT=1)
+endif()
+target_compile_definitions(pgolog PRIVATE PGOLOG_VERSION="${PROJECT_VERSION}")
+
+enable_testing()
+add_subdirectory(tests)

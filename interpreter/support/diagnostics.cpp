@@ -1,0 +1,64 @@
+#include "support/diagnostics.hpp"
+
+#include <algorithm>
+#include <tuple>
+
+namespace pg::support {
+
+void Diagnostics::add(Severity s, Loc loc, std::string msg) {
+  if (s == Severity::Error) ++errors_;
+  items_.push_back(Diagnostic{s, loc, std::move(msg)});
+}
+
+void Diagnostics::append(const Diagnostics& other) {
+  for (auto& d : other.items_) add(d.severity, d.loc, d.message);
+}
+
+void Diagnostics::sort() {
+  std::stable_sort(items_.begin(), items_.end(), [](const Diagnostic& a, const Diagnostic& b) {
+    return std::tie(a.loc.file, a.loc.line, a.loc.col) < std::tie(b.loc.file, b.loc.line, b.loc.col);
+  });
+  auto same = [](const Diagnostic& a, const Diagnostic& b) {
+    return a.severity == b.severity && a.loc.file == b.loc.file && a.loc.line == b.loc.line &&
+           a.loc.col == b.loc.col && a.message == b.message;
+  };
+  items_.erase(std::unique(items_.begin(), items_.end(), same), items_.end());
+  errors_ = static_cast<size_t>(
+      std::count_if(items_.begin(), items_.end(), [](auto& d) { return d.severity == Severity::Error; }));
+}
+
+std::string render(const Diagnostic& d, bool colour) {
+  const char* label = d.severity == Severity::Error ? "error" : d.severity == Severity::Warning ? "warning" : "note";
+  const char* c_on = !colour ? "" : d.severity == Severity::Error ? "\033[1;31m" : d.severity == Severity::Warning ? "\033[1;35m" : "\033[1;36m";
+  const char* bold = colour ? "\033[1m" : "";
+  const char* off = colour ? "\033[0m" : "";
+  std::string out;
+  if (d.loc.known() && d.loc.file <= sources().size()) {
+    const SourceFile& f = sources().get(d.loc.file);
+    out += bold + f.name + ":" + std::to_string(d.loc.line) + ":" + std::to_string(d.loc.col) + ":" + off + " ";
+    out += std::string(c_on) + label + ":" + off + " " + d.message + "\n";
+    std::string_view line = f.line_text(d.loc.line);
+    out += "  ";
+    out += line;
+    out += "\n  ";
+    for (uint32_t i = 1; i < d.loc.col && i - 1 < line.size(); ++i) out += line[i - 1] == '\t' ? '\t' : ' ';
+    out += c_on;
+    out += '^';
+    uint32_t avail = line.size() >= d.loc.col ? static_cast<uint32_t>(line.size() - d.loc.col + 1) : 1;
+    uint32_t len = std::min(d.loc.len, avail);
+    for (uint32_t i = 1; i < len; ++i) out += '~';
+    out += off;
+    out += "\n";
+  } else {
+    out += std::string("pgolog: ") + c_on + label + ":" + off + " " + d.message + "\n";
+  }
+  return out;
+}
+
+std::string render_all(const Diagnostics& ds, bool colour) {
+  std::string out;
+  for (auto& d : ds.all()) out += render(d, colour);
+  return out;
+}
+
+}  // namespace pg::support

@@ -1,0 +1,12 @@
+# Writes OUT: a C++ file defining pg::stdlib_sources() from every SRC_DIR/*.pg.
+file(GLOB files ${SRC_DIR}/*.pg)
+list(SORT files)
+set(body "#include <string_view>\n#include <utility>\n#include <vector>\nnamespace pg {\nconst std::vector<std::pair<std::string_view, std::string_view>>& stdlib_sources() {\n  static const std::vector<std::pair<std::string_view, std::string_view>> v = {\n")
+foreach(f ${files})
+  get_filename_component(name ${f} NAME)
+  file(READ ${f} content)
+  set(body "${body}    {\"stdlib/${name}\", R\"PGSTDLIB(${content})PGSTDLIB\"},\n")
+endforeach()
+set(body "${body}  };\n  return v;\n}\n}  // namespace pg\n")
+file(WRITE ${OUT}.tmp "${body}")
+execute_process(COMMAND ${CMAKE_COMMAND} -E copy_if_different ${OUT}.tmp ${OUT})

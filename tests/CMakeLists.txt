@@ -1,0 +1,25 @@
+# Unit tests (Catch2 v2) and golden tests (whole .pg programs).
+file(GLOB_RECURSE PGOLOG_UNIT_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
+add_executable(unit_tests ${PGOLOG_UNIT_SRC})
+target_link_libraries(unit_tests PRIVATE pgolog_core Catch2::Catch2)
+include(Catch)
+catch_discover_tests(unit_tests TEST_PREFIX "unit:" PROPERTIES LABELS "fast;unit")
+
+# Golden tests: one CTest case per tests/golden/**/*.pg file.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+file(GLOB_RECURSE PGOLOG_GOLDEN CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/golden/*.pg)
+foreach(g ${PGOLOG_GOLDEN})
+  file(RELATIVE_PATH rel ${CMAKE_CURRENT_SOURCE_DIR}/golden ${g})
+  add_test(NAME "golden:${rel}"
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/golden_runner.py $<TARGET_FILE:pgolog> ${g}
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties("golden:${rel}" PROPERTIES LABELS "fast;golden")
+endforeach()
+
+# Script tests (REPL sessions, environments, statistics): tests/scripts/*.sh
+file(GLOB PGOLOG_SCRIPT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scripts/*.sh)
+foreach(s ${PGOLOG_SCRIPT_TESTS})
+  get_filename_component(name ${s} NAME_WE)
+  add_test(NAME "script:${name}" COMMAND bash ${s} $<TARGET_FILE:pgolog> WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties("script:${name}" PROPERTIES LABELS "script")
+endforeach()
