@@ -13,8 +13,8 @@ namespace pg::syntax {
 namespace detail {
 namespace {
 
-// Text left after a complete term: "unexpected ')'" for a stray closer,
-// otherwise State::leftover_message.
+// Text left after a complete term: "unexpected ')'" for a stray closer (or
+// ',', '|', '.'), otherwise State::leftover_message.
 struct end_parser : x3::parser<end_parser> {
   using attribute_type = x3::unused_type;
   static bool const has_attribute = false;
@@ -24,7 +24,7 @@ struct end_parser : x3::parser<end_parser> {
     if (first == last) return true;
     const State& st = x3::get<state_tag>(ctx).get();
     char c = *first;
-    if (c == ')' || c == ']' || c == ',' || c == '|')
+    if (c == ')' || c == ']' || c == ',' || c == '|' || c == '.')
       throw ParseError{st.loc(first, 1), std::string("unexpected '") + c + "'"};
     throw ParseError{st.loc(first, 1), st.leftover_message};
   }

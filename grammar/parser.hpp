@@ -25,8 +25,12 @@ bool parse_term(uint32_t file_id, SynTerm& out, support::Diagnostics& diags);
 // ends (after optional white space and comments) with a clause-ending '.'
 // outside quotes, strings and comments. "x is 0." yes, "prob(0." no,
 // "p('a. b" no (unterminated quote).
+// A '.' inside still-open brackets does not count ("prob(0." waits for more).
 bool input_complete(std::string_view text);
 
+// Deepest allowed nesting: brackets ( [ f( (checked before any recursion), and
+// the depth of the built tree (operator chains count: `a & a & ...` with more
+// than kMaxDepth operators is the same error).
 inline constexpr int kMaxDepth = 1000;
 
 }  // namespace pg::syntax

@@ -272,6 +272,15 @@ TEST_CASE("parser: error messages and locations", "[grammar]") {
   CHECK(errs("a : b : c.") == "1:7: operator priority clash: ':' cannot follow ':' without parentheses");
   CHECK(errs("p :- q.") == "1:3: unknown operator ':-' (pgolog clauses are single terms)");
   CHECK(errs("foo(@).") == "1:5: expected an argument");
+  CHECK(errs("a.b.") == "1:2: unexpected '.'");
+  CHECK(errs("a, b.") == "1:2: unexpected ','");
+  CHECK(errs("[a,].") == "1:4: expected an argument");
+  CHECK(errs("Foo(a).") == "1:4: expected '.' at the end of the clause");
+  // Every diagnostic carries the file it came from.
+  Parsed p = parse("x(.");
+  REQUIRE(p.diags.all().size() == 1);
+  CHECK(p.diags.all()[0].loc.known());
+  CHECK(p.diags.all()[0].severity == pg::support::Severity::Error);
 }
 
 TEST_CASE("parser: recovery gives one error per broken clause", "[grammar]") {
@@ -337,6 +346,37 @@ TEST_CASE("parser: robustness", "[grammar]") {
     std::string ok = "a";
     for (int i = 0; i < 500; ++i) ok += " + a";
     CHECK(errs(ok + ".") == "");
+  }
+  SECTION("deep mixed nesting of compounds and operators") {
+    std::string s;
+    for (int i = 0; i < 600; ++i) s += "f(a & ";
+    s += "x";
+    for (int i = 0; i < 600; ++i) s += ")";
+    CHECK(errs(s + ".").find("term nested too deeply (more than 1000 levels)") !=
+          std::string::npos);
+  }
+  SECTION("random input never throws and always locates its errors") {
+    const std::string alphabet = "abXY_19.'\"()[],&v=<>-+*/:%? \n\\e";
+    uint32_t seed = 12345;
+    for (int n = 0; n < 3000; ++n) {
+      std::string s;
+      int len = 1 + static_cast<int>(seed % 40);
+      for (int i = 0; i < len; ++i) {
+        seed = seed * 1103515245u + 12345u;
+        s += alphabet[(seed >> 16) % alphabet.size()];
+      }
+      Parsed p = parse(s);
+      for (const auto& d : p.diags.all()) {
+        INFO(s);
+        CHECK(d.loc.known());
+        CHECK(d.loc.line >= 1);
+        CHECK(!d.message.empty());
+      }
+      SynTerm t;
+      Diagnostics d2;
+      pg::syntax::parse_term(add_source(s), t, d2);
+      (void)pg::syntax::input_complete(s);
+    }
   }
   SECTION("flat list of 100,000 elements") {
     std::string s = "x([";
