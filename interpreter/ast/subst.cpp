@@ -1,0 +1,99 @@
+#include "ast/subst.hpp"
+
+#include <vector>
+
+namespace pg::ast {
+namespace {
+
+// Binder positions: let(X = E, P), foreach(X : D, P), some(X : D, F), all(X : D, F), some(X, F).
+// Returns the bound variable or 0 (and whether the first arg holds an expression to substitute).
+bool binder(T t, Sym& v) {
+  if (t->kind != Kind::Compound || t->arity != 2) return false;
+  if (t->op != Op::Let && t->op != Op::Foreach && t->op != Op::Some && t->op != Op::All) return false;
+  T a = t->arg(0);
+  if (a->is_var()) {
+    v = a->name;
+    return true;
+  }
+  if (a->kind == Kind::Compound && a->arity == 2 && a->arg(0)->is_var() &&
+      (a->op == Op::Eq || a->op == Op::Colon)) {
+    v = a->arg(0)->name;
+    return true;
+  }
+  return false;
+}
+
+T rec(T t, std::span<const Binding> b) {
+  if (t->ground) return t;
+  if (t->is_var()) {
+    for (size_t i = b.size(); i-- > 0;)
+      if (b[i].first == t->name) return b[i].second;
+    return t;
+  }
+  if (t->kind != Kind::Compound) return t;
+  Sym v;
+  if (binder(t, v)) {
+    T a = t->arg(0);
+    T new_a = a;
+    if (!a->is_var()) {
+      T rhs = rec(a->arg(1), b);  // the expression / domain is outside the scope
+      T pa[2] = {a->arg(0), rhs};
+      new_a = rhs == a->arg(1) ? a : fold(compound(a->name, pa));
+    }
+    // Drop the shadowed variable from the bindings for the body.
+    std::vector<Binding> inner;
+    inner.reserve(b.size());
+    for (auto& x : b)
+      if (x.first != v) inner.push_back(x);
+    T body = inner.size() == b.size() ? rec(t->arg(1), b) : rec(t->arg(1), inner);
+    if (new_a == a && body == t->arg(1)) return t;
+    T args[2] = {new_a, body};
+    return compound(t->name, args);
+  }
+  T buf[8];
+  std::vector<T> big;
+  T* out = buf;
+  if (t->arity > 8) {
+    big.resize(t->arity);
+    out = big.data();
+  }
+  bool changed = false;
+  for (uint32_t i = 0; i < t->arity; ++i) {
+    out[i] = rec(t->arg(i), b);
+    changed = changed || out[i] != t->arg(i);
+  }
+  if (!changed) return t;
+  return fold(compound(t->name, std::span<const T>(out, t->arity)));
+}
+
+}  // namespace
+
+T fold(T t) {
+  if (t->kind != Kind::Compound) return t;
+  switch (t->op) {
+    case Op::Add:
+    case Op::Sub:
+    case Op::Mul:
+    case Op::Div: {
+      T a = t->arg(0), c = t->arg(1);
+      if (!a->is_num() || !c->is_num()) return t;
+      if (t->op == Op::Add) return number(a->num + c->num);
+      if (t->op == Op::Sub) return number(a->num - c->num);
+      if (t->op == Op::Mul) return number(a->num * c->num);
+      if (c->num.is_zero()) return t;
+      return number(a->num / c->num);
+    }
+    case Op::Minus:
+      if (t->arg(0)->is_num()) return number(-t->arg(0)->num);
+      return t;
+    default:
+      return t;
+  }
+}
+
+T subst(T t, std::span<const Binding> b) {
+  if (b.empty()) return t;
+  return rec(t, b);
+}
+
+}  // namespace pg::ast

@@ -1,0 +1,297 @@
+#include "ast/term.hpp"
+
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <unordered_map>
+#include <unordered_set>
+
+namespace pg::ast {
+namespace {
+
+bool g_threads = false;
+
+struct SymTable {
+  std::mutex m;
+  std::unordered_map<std::string, Sym> ids;
+  std::deque<std::string> names;
+};
+SymTable& symtab() {
+  static SymTable t;
+  return t;
+}
+
+size_t mix(size_t h, size_t v) { return h ^ (v + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2)); }
+
+struct Key {
+  Kind kind;
+  Sym name;
+  const Num* num;
+  std::span<const T> args;
+  size_t hash;
+};
+
+size_t key_hash(Kind k, Sym name, const Num* num, std::span<const T> args) {
+  size_t h = mix(static_cast<size_t>(k) * 31 + 7, name);
+  if (num) h = mix(h, num->hash());
+  for (T a : args) h = mix(h, reinterpret_cast<size_t>(a) >> 4);
+  return h;
+}
+
+struct NodeHash {
+  using is_transparent = void;
+  size_t operator()(const Node* n) const { return n->hash; }
+  size_t operator()(const Key& k) const { return k.hash; }
+};
+struct NodeEq {
+  using is_transparent = void;
+  static bool eq(const Node* n, const Key& k) {
+    if (n->hash != k.hash || n->kind != k.kind || n->name != k.name || n->arity != k.args.size()) return false;
+    if (k.num && !n->num.identical(*k.num)) return false;
+    for (size_t i = 0; i < k.args.size(); ++i)
+      if (n->args_[i] != k.args[i]) return false;
+    return true;
+  }
+  bool operator()(const Node* a, const Node* b) const { return a == b; }
+  bool operator()(const Node* a, const Key& b) const { return eq(a, b); }
+  bool operator()(const Key& a, const Node* b) const { return eq(b, a); }
+};
+
+struct Table {
+  std::mutex m;
+  std::unordered_set<const Node*, NodeHash, NodeEq> set;
+  std::deque<Node> nodes;
+  std::deque<std::unique_ptr<T[]>> arg_blocks;
+  std::unordered_map<const Node*, support::Loc> locs;
+  Table() { set.reserve(1 << 16); }
+};
+Table& table() {
+  static Table t;
+  return t;
+}
+
+Op classify(Kind kind, Sym name, size_t arity);
+
+T intern(Kind kind, Sym name, const Num* num, std::span<const T> args) {
+  Table& tb = table();
+  Key k{kind, name, num, args, key_hash(kind, name, num, args)};
+  std::unique_lock<std::mutex> lock(tb.m, std::defer_lock);
+  if (g_threads) lock.lock();
+  auto it = tb.set.find(k);
+  if (it != tb.set.end()) return *it;
+  Node& n = tb.nodes.emplace_back();
+  n.kind = kind;
+  n.name = name;
+  if (num) n.num = *num;
+  n.arity = static_cast<uint32_t>(args.size());
+  n.hash = k.hash;
+  n.id = static_cast<uint32_t>(tb.nodes.size());
+  n.ground = kind != Kind::Var;
+  n.depth = 1;
+  if (!args.empty()) {
+    auto block = std::make_unique<T[]>(args.size());
+    for (size_t i = 0; i < args.size(); ++i) {
+      block[i] = args[i];
+      n.ground = n.ground && args[i]->ground;
+      n.depth = std::max(n.depth, args[i]->depth + 1);
+    }
+    n.args_ = block.get();
+    tb.arg_blocks.push_back(std::move(block));
+  } else {
+    n.args_ = nullptr;
+  }
+  n.op = classify(kind, name, args.size());
+  tb.set.insert(&n);
+  return &n;
+}
+
+}  // namespace
+
+Sym sym(std::string_view name) {
+  SymTable& t = symtab();
+  std::lock_guard<std::mutex> g(t.m);
+  auto it = t.ids.find(std::string(name));
+  if (it != t.ids.end()) return it->second;
+  Sym id = static_cast<Sym>(t.names.size());
+  t.names.emplace_back(name);
+  t.ids.emplace(std::string(name), id);
+  return id;
+}
+
+const std::string& sym_name(Sym s) {
+  SymTable& t = symtab();
+  std::unique_lock<std::mutex> lock(t.m, std::defer_lock);
+  if (g_threads) lock.lock();
+  return t.names[s];
+}
+
+const Names& names() {
+  static const Names n = [] {
+    Names r{};
+    r.nil = sym("nil");
+    r.cons = sym(".");
+    r.true_ = sym("true");
+    r.false_ = sym("false");
+    r.start = sym("start");
+    r.reg = sym("reg");
+    r.fork = sym("fork");
+    r.question = sym("?");
+    r.colon = sym(":");
+    r.assign = sym(":=");
+    r.send = sym("send");
+    r.reply = sym("reply");
+    r.tupdate = sym("tUpdate");
+    r.tosshead = sym("tossHead");
+    r.tosstail = sym("tossTail");
+    r.set = sym("set");
+    r.clip = sym("clip");
+    r.assign_act = sym("assign");
+    r.main = sym("main");
+    r.kernel = sym("kernelProc");
+    r.kernel_dispatch = sym("$kernelDispatch");
+    r.bel = sym("bel");
+    r.btest = sym("btest");
+    r.some = sym("some");
+    r.all = sym("all");
+    return r;
+  }();
+  static bool terms_done = false;
+  static Names full = n;
+  if (!terms_done) {
+    terms_done = true;
+    full.t_nil = atom(n.nil);
+    full.t_true = atom(n.true_);
+    full.t_false = atom(n.false_);
+    full.t_start = atom(n.start);
+    full.t_tosshead = atom(n.tosshead);
+    full.t_tosstail = atom(n.tosstail);
+  }
+  return full;
+}
+
+namespace {
+Op classify(Kind kind, Sym name, size_t arity) {
+  if (kind != Kind::Atom && kind != Kind::Compound) return Op::User;
+  const std::string& s = sym_name(name);
+  if (kind == Kind::Atom) {
+    if (s == "nil") return Op::Nil;
+    if (s == "true") return Op::True;
+    if (s == "false") return Op::False;
+    if (s == "start") return Op::Start;
+    if (s == "tossHead") return Op::TossHead;
+    if (s == "tossTail") return Op::TossTail;
+    return Op::User;
+  }
+  switch (arity) {
+    case 1:
+      if (s == "?") return Op::Test;
+      if (s == "neg" || s == "not") return Op::Neg;
+      if (s == "-") return Op::Minus;
+      if (s == "print") return Op::Print;
+      if (s == "bel") return Op::Bel;
+      if (s == "reg") return Op::Reg;
+      if (s == "tUpdate") return Op::TUpdate;
+      if (s == "set") return Op::SetF;
+      if (s == "clip") return Op::ClipF;
+      break;
+    case 2:
+      if (s == ".") return Op::Cons;
+      if (s == "if") return Op::If;
+      if (s == "while") return Op::While;
+      if (s == "prob") return Op::Prob;
+      if (s == "withPol") return Op::WithPol;
+      if (s == "conc") return Op::Conc;
+      if (s == "let") return Op::Let;
+      if (s == "foreach") return Op::Foreach;
+      if (s == "&" || s == "and") return Op::And;
+      if (s == "v" || s == "or") return Op::Or;
+      if (s == "=>") return Op::Implies;
+      if (s == "<=>") return Op::Equiv;
+      if (s == "=") return Op::Eq;
+      if (s == "\\=" || s == "!=") return Op::Neq;
+      if (s == "<") return Op::Lt;
+      if (s == "=<" || s == "<=") return Op::Le;
+      if (s == ">") return Op::Gt;
+      if (s == ">=") return Op::Ge;
+      if (s == "some") return Op::Some;
+      if (s == "all") return Op::All;
+      if (s == "btest") return Op::BTest;
+      if (s == "+") return Op::Add;
+      if (s == "-") return Op::Sub;
+      if (s == "*") return Op::Mul;
+      if (s == "/") return Op::Div;
+      if (s == ":") return Op::Colon;
+      if (s == ":=") return Op::Assign;
+      if (s == "send") return Op::Send;
+      if (s == "reply") return Op::Reply;
+      if (s == "assign") return Op::AssignF;
+      break;
+    case 3:
+      if (s == "if") return Op::If;
+      if (s == "prob") return Op::Prob;
+      break;
+    default:
+      break;
+  }
+  if (arity >= 2 && (s == "and")) return Op::And;
+  if (arity >= 2 && (s == "or")) return Op::Or;
+  return Op::User;
+}
+}  // namespace
+
+T atom(Sym s) { return intern(Kind::Atom, s, nullptr, {}); }
+T atom(std::string_view s) { return atom(sym(s)); }
+T var(Sym s) { return intern(Kind::Var, s, nullptr, {}); }
+T number(const Num& n) { return intern(Kind::Number, 0, &n, {}); }
+T string(std::string_view s) { return intern(Kind::String, sym(s), nullptr, {}); }
+T compound(Sym f, std::span<const T> args) {
+  if (args.empty()) return atom(f);
+  return intern(Kind::Compound, f, nullptr, args);
+}
+T compound(std::string_view f, std::initializer_list<T> args) {
+  return compound(sym(f), std::span<const T>(args.begin(), args.size()));
+}
+
+T compound(Sym f, std::initializer_list<T> args) {
+  return compound(f, std::span<const T>(args.begin(), args.size()));
+}
+
+T list(std::span<const T> elems) {
+  T r = names().t_nil;
+  Sym cons = names().cons;
+  for (size_t i = elems.size(); i-- > 0;) {
+    T a[2] = {elems[i], r};
+    r = compound(cons, a);
+  }
+  return r;
+}
+
+bool list_elems(T t, std::vector<T>& out) {
+  const Names& n = names();
+  while (t->op == Op::Cons) {
+    out.push_back(t->arg(0));
+    t = t->arg(1);
+  }
+  return t->is_atom(n.nil);
+}
+
+size_t interned_count() { return table().nodes.size(); }
+void enable_thread_safety() { g_threads = true; }
+
+support::Loc loc_of(T t) {
+  Table& tb = table();
+  std::unique_lock<std::mutex> lock(tb.m, std::defer_lock);
+  if (g_threads) lock.lock();
+  auto it = tb.locs.find(t);
+  return it == tb.locs.end() ? support::Loc{} : it->second;
+}
+
+void set_loc(T t, support::Loc loc) {
+  if (!loc.known()) return;
+  Table& tb = table();
+  std::unique_lock<std::mutex> lock(tb.m, std::defer_lock);
+  if (g_threads) lock.lock();
+  tb.locs.emplace(t, loc);
+}
+
+}  // namespace pg::ast

@@ -1,0 +1,101 @@
+// Core terms: immutable, hash-consed (interned) Prolog-style terms. Programs,
+// formulas, values and states' keys are all terms. Two equal terms are the
+// same pointer, so remaining programs compare and hash in O(1).
+#pragma once
+#include <cstdint>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "support/num.hpp"
+#include "support/source.hpp"
+
+namespace pg::ast {
+
+using support::Num;
+using Sym = uint32_t;
+
+// Interns a name; equal names give equal ids. Thread-safe.
+Sym sym(std::string_view name);
+// The text of an interned name.
+const std::string& sym_name(Sym s);
+
+enum class Kind : uint8_t { Atom, Var, Number, String, Compound };
+
+// What a functor/arity means to the interpreter; User for everything that the
+// domain defines (fluents, actions, procedures, constants).
+enum class Op : uint8_t {
+  User,
+  // programs
+  Nil, Cons, Test, If, While, Prob, WithPol, Conc, Let, Foreach, Print,
+  // formulas
+  True, False, And, Or, Neg, Implies, Equiv, Eq, Neq, Lt, Le, Gt, Ge, Some, All, Bel, BTest,
+  // arithmetic
+  Add, Sub, Mul, Div, Minus,
+  // pairs
+  Colon, Assign,
+  // built-in fluents
+  Start, Reg,
+  // built-in actions
+  Send, Reply, TUpdate, TossHead, TossTail, SetF, ClipF, AssignF,
+};
+
+struct Node;
+using T = const Node*;
+
+struct Node {
+  Kind kind;
+  Op op;
+  bool ground;        // no variables inside
+  uint32_t arity;     // number of args (0 for non-compounds)
+  uint32_t id;        // creation order; a stable total order on terms
+  uint32_t depth;     // 1 for leaves
+  Sym name;           // atom / functor / variable name, string contents
+  Num num;            // for numbers
+  size_t hash;
+  const T* args_;     // arity entries
+
+  std::span<const T> args() const { return {args_, arity}; }
+  T arg(size_t i) const { return args_[i]; }
+  bool is_atom() const { return kind == Kind::Atom; }
+  bool is_atom(Sym s) const { return kind == Kind::Atom && name == s; }
+  bool is_var() const { return kind == Kind::Var; }
+  bool is_num() const { return kind == Kind::Number; }
+  bool is_compound() const { return kind == Kind::Compound; }
+  bool is(Sym functor, uint32_t n) const { return (kind == Kind::Compound || (kind == Kind::Atom && n == 0)) && name == functor && arity == n; }
+};
+
+// Constructors (interning).
+T atom(Sym s);
+T atom(std::string_view s);
+T var(Sym s);
+T number(const Num& n);
+T string(std::string_view s);
+T compound(Sym f, std::span<const T> args);
+T compound(std::string_view f, std::initializer_list<T> args);
+T compound(Sym f, std::initializer_list<T> args);
+// A proper list [a, b, c] as cons cells '.'(a, '.'(b, ...)) ending in nil.
+T list(std::span<const T> elems);
+// Elements of a proper list (nil gives none); false when `t` is not a list.
+bool list_elems(T t, std::vector<T>& out);
+
+// Frequently used terms and names.
+struct Names {
+  Sym nil, cons, true_, false_, start, reg, fork, question, colon, assign;
+  Sym send, reply, tupdate, tosshead, tosstail, set, clip, assign_act;
+  Sym main, kernel, kernel_dispatch, bel, btest, some, all;
+  T t_nil, t_true, t_false, t_start, t_tosshead, t_tosstail;
+};
+const Names& names();
+
+// Number of interned nodes (for --stats).
+size_t interned_count();
+// Enables locking in the intern table (call before using terms from several threads).
+void enable_thread_safety();
+
+// Source location where a term was first read (unknown for computed terms).
+support::Loc loc_of(T t);
+void set_loc(T t, support::Loc loc);  // keeps the first one recorded
+
+}  // namespace pg::ast

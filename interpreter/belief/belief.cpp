@@ -1,0 +1,194 @@
+#include "belief/belief.hpp"
+
+#include <algorithm>
+
+#include "ast/printer.hpp"
+
+namespace pg::belief {
+
+using semantics::RuntimeError;
+using semantics::TurnKind;
+using support::Rational;
+
+template <class W>
+bool Updater<W>::Eq::operator()(const BeliefNode<W>* a, const BeliefNode<W>* b) const {
+  if (a->hash != b->hash || a->entries.size() != b->entries.size()) return false;
+  for (size_t i = 0; i < a->entries.size(); ++i) {
+    auto& x = a->entries[i];
+    auto& y = b->entries[i];
+    if (x.s != y.s || x.ll != y.ll || !(x.w == y.w)) return false;
+  }
+  return true;
+}
+
+template <class W>
+Belief<W> Updater<W>::make(std::vector<Entry<W>> es) {
+  std::sort(es.begin(), es.end(), [](const Entry<W>& a, const Entry<W>& b) {
+    if (a.s->id != b.s->id) return a.s->id < b.s->id;
+    return a.ll->id < b.ll->id;
+  });
+  BeliefNode<W> n;
+  W total{};
+  for (auto& e : es) {
+    if (support::is_zero(e.w)) continue;
+    if (!n.entries.empty() && n.entries.back().s == e.s && n.entries.back().ll == e.ll) {
+      n.entries.back().w += e.w;
+    } else {
+      n.entries.push_back(e);
+    }
+    total += e.w;
+  }
+  if (n.entries.empty()) return nullptr;
+  size_t h = 1469598103934665603ull;
+  for (auto& e : n.entries) {
+    e.w /= total;
+    h = (h ^ e.s->id) * 1099511628211ull;
+    h = (h ^ e.ll->id) * 1099511628211ull;
+    h = (h ^ support::weight_hash(e.w)) * 1099511628211ull;
+  }
+  n.hash = h;
+  auto it = table_.find(&n);
+  if (it != table_.end()) return *it;
+  nodes_.push_back(std::move(n));
+  nodes_.back().id = static_cast<uint32_t>(nodes_.size());
+  table_.insert(&nodes_.back());
+  return &nodes_.back();
+}
+
+template <class W>
+Belief<W> Updater<W>::initial(const std::vector<std::pair<Num, State>>& init) {
+  std::vector<Entry<W>> es;
+  T kernel = ast::atom(ast::names().kernel);
+  for (auto& [w, s] : init) es.push_back(Entry<W>{s, kernel, support::weight_from<W>(w)});
+  return make(std::move(es));
+}
+
+template <class W>
+void Updater<W>::advance_entry(const Entry<W>& en, const Num& t, std::vector<Entry<W>>& out) {
+  struct Item {
+    T p;
+    State s;
+    W w;
+  };
+  std::vector<Item> stack{{en.ll, en.s, en.w}};
+  const semantics::BeliefView* saved = e_.belief();
+  e_.set_belief(nullptr);  // process models do not appeal to beliefs
+  size_t work = 0;
+  while (!stack.empty()) {
+    Item it = std::move(stack.back());
+    stack.pop_back();
+    size_t silent = 0;
+    for (;;) {
+      if (++work > 10000000) {
+        e_.set_belief(saved);
+        throw RuntimeError{ast::loc_of(it.p), "no progress: a process model takes more than 10000000 steps without time passing"};
+      }
+      semantics::Turn tr = e_.turn(it.p, it.s);
+      if (tr.kind == TurnKind::Silent) {
+        it.p = tr.prog;
+        if (++silent > 1000000) {
+          e_.set_belief(saved);
+          throw RuntimeError{ast::loc_of(it.p), "no progress: a process model loops without executing an action"};
+        }
+        continue;
+      }
+      if (tr.kind == TurnKind::Done || (tr.kind == TurnKind::Wait && (!tr.wake || t < *tr.wake))) {
+        out.push_back(Entry<W>{semantics::with_start(it.s, t), it.p, it.w});
+        break;
+      }
+      if (tr.kind == TurnKind::Wait) {
+        it.s = semantics::with_start(it.s, *tr.wake);
+        continue;
+      }
+      // Step: stop before a reply; otherwise execute (branching on prob).
+      if (tr.n == 1 && tr.br[0].action && e_.is_reply(tr.br[0].action)) {
+        out.push_back(Entry<W>{semantics::with_start(it.s, t), it.p, it.w});
+        break;
+      }
+      for (int i = tr.n; i-- > 0;)
+        stack.push_back(Item{tr.br[i].prog, tr.br[i].s, it.w * support::weight_from<W>(tr.br[i].p)});
+      break;
+    }
+  }
+  e_.set_belief(saved);
+}
+
+template <class W>
+Belief<W> Updater<W>::advance(Belief<W> b, const Num& t) {
+  std::vector<Entry<W>> out;
+  for (auto& en : b->entries) advance_entry(en, t, out);
+  return make(std::move(out));
+}
+
+template <class W>
+Belief<W> Updater<W>::act(Belief<W> b, T g, const Num& t) {
+  auto key = std::make_tuple(static_cast<const void*>(b), g, t);
+  auto it = act_cache_.find(key);
+  if (it != act_cache_.end()) return it->second;
+  Belief<W> a = advance(b, t);
+  std::vector<Entry<W>> out;
+  const semantics::BeliefView* saved = e_.belief();
+  e_.set_belief(nullptr);
+  for (auto& en : a->entries) out.push_back(Entry<W>{e_.apply(g, en.s), en.ll, en.w});
+  e_.set_belief(saved);
+  Belief<W> r = make(std::move(out));
+  act_cache_.emplace(key, r);
+  return r;
+}
+
+template <class W>
+std::optional<Belief<W>> Updater<W>::observe(Belief<W> b, T reply, const Num& t) {
+  auto key = std::make_tuple(static_cast<const void*>(b), reply, t);
+  auto it = obs_cache_.find(key);
+  if (it != obs_cache_.end()) {
+    if (!it->second) return std::nullopt;
+    return it->second;
+  }
+  Belief<W> a = advance(b, t);
+  std::vector<Entry<W>> out;
+  const semantics::BeliefView* saved = e_.belief();
+  e_.set_belief(nullptr);
+  for (auto& en : a->entries) {
+    T p = en.ll;
+    for (size_t silent = 0;; ++silent) {
+      semantics::Turn tr = e_.turn(p, en.s);
+      if (tr.kind == TurnKind::Silent && silent < 1000000) {
+        p = tr.prog;
+        continue;
+      }
+      if (tr.kind == TurnKind::Step && tr.n == 1 && tr.br[0].action == reply)
+        out.push_back(Entry<W>{tr.br[0].s, tr.br[0].prog, en.w});
+      break;
+    }
+  }
+  e_.set_belief(saved);
+  Belief<W> r = make(std::move(out));
+  obs_cache_.emplace(key, r);
+  if (!r) return std::nullopt;
+  return r;
+}
+
+template <class W>
+W Updater<W>::bel(Belief<W> b, T f) {
+  auto key = std::make_pair(static_cast<const void*>(b), f);
+  auto it = bel_cache_.find(key);
+  if (it != bel_cache_.end()) return it->second;
+  const semantics::BeliefView* saved = e_.belief();
+  e_.set_belief(nullptr);
+  W acc{};
+  try {
+    for (auto& en : b->entries)
+      if (e_.holds(f, en.s)) acc += en.w;
+  } catch (...) {
+    e_.set_belief(saved);
+    throw;
+  }
+  e_.set_belief(saved);
+  bel_cache_.emplace(key, acc);
+  return acc;
+}
+
+template class Updater<double>;
+template class Updater<Rational>;
+
+}  // namespace pg::belief

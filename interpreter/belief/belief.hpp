@@ -1,0 +1,108 @@
+// The belief state of LANGUAGE.md section 6 (the paper's p and ll): a
+// weighted set of (possible world state, low-level process model)
+// configurations, normalised and interned so equal beliefs are one pointer.
+#pragma once
+#include <deque>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <unordered_map>
+#include <unordered_set>
+#include <vector>
+
+#include "semantics/engine.hpp"
+#include "support/weight.hpp"
+
+namespace pg::belief {
+
+using ast::T;
+using semantics::State;
+using support::Num;
+
+template <class W>
+struct Entry {
+  State s;
+  T ll;
+  W w;
+};
+
+template <class W>
+struct BeliefNode {
+  std::vector<Entry<W>> entries;  // sorted by (state id, ll id); weights sum to 1
+  size_t hash = 0;
+  uint32_t id = 0;
+};
+
+template <class W>
+using Belief = const BeliefNode<W>*;
+
+struct PairHash {
+  size_t operator()(const std::pair<const void*, T>& k) const {
+    return std::hash<const void*>()(k.first) * 31 + std::hash<const void*>()(k.second);
+  }
+};
+
+// Belief update over one Engine (not thread-safe; one per thread).
+template <class W>
+class Updater {
+ public:
+  explicit Updater(semantics::Engine& e) : e_(e) {}
+
+  // One configuration per initial situation, each with kernelProc.
+  Belief<W> initial(const std::vector<std::pair<Num, State>>& init);
+  // Every configuration advanced to time t (LANGUAGE.md §6 "Advance to time T").
+  Belief<W> advance(Belief<W> b, const Num& t);
+  // An ordinary action (controller action or tUpdate) at time t: advance, then apply.
+  Belief<W> act(Belief<W> b, T ground, const Num& t);
+  // An observed reply at time t: advance, keep the configurations about to
+  // execute exactly it, execute it. nullopt when no configuration predicted it.
+  std::optional<Belief<W>> observe(Belief<W> b, T reply, const Num& t);
+  // The normalised weight of the configurations where f holds.
+  W bel(Belief<W> b, T f);
+  Num bel_num(Belief<W> b, T f) { return support::to_num(bel(b, f)); }
+
+  // Builds an interned belief from raw (unnormalised, unmerged) entries; nullptr if empty.
+  Belief<W> make(std::vector<Entry<W>> entries);
+  semantics::Engine& engine() { return e_; }
+
+ private:
+  void advance_entry(const Entry<W>& en, const Num& t, std::vector<Entry<W>>& out);
+  semantics::Engine& e_;
+  struct Hash {
+    size_t operator()(const BeliefNode<W>* b) const { return b->hash; }
+  };
+  struct Eq {
+    bool operator()(const BeliefNode<W>* a, const BeliefNode<W>* b) const;
+  };
+  std::unordered_set<const BeliefNode<W>*, Hash, Eq> table_;
+  std::deque<BeliefNode<W>> nodes_;
+  struct KeyHash {
+    size_t operator()(const std::tuple<const void*, T, Num>& k) const {
+      return std::hash<const void*>()(std::get<0>(k)) * 31 + std::hash<const void*>()(std::get<1>(k)) * 7 +
+             std::get<2>(k).hash();
+    }
+  };
+  struct KeyEq {
+    bool operator()(const std::tuple<const void*, T, Num>& a, const std::tuple<const void*, T, Num>& b) const {
+      return std::get<0>(a) == std::get<0>(b) && std::get<1>(a) == std::get<1>(b) && std::get<2>(a).identical(std::get<2>(b));
+    }
+  };
+  std::unordered_map<std::tuple<const void*, T, Num>, Belief<W>, KeyHash, KeyEq> act_cache_, obs_cache_;
+  std::unordered_map<std::pair<const void*, T>, W, PairHash> bel_cache_;
+};
+
+// bel/btest in formulas, answered from one belief state.
+template <class W>
+class View : public semantics::BeliefView {
+ public:
+  View(Updater<W>& u, Belief<W> b) : u_(u), b_(b) {}
+  Num bel(T formula) const override { return u_.bel_num(b_, formula); }
+  void reset(Belief<W> b) { b_ = b; }
+  Belief<W> get() const { return b_; }
+
+ private:
+  Updater<W>& u_;
+  Belief<W> b_;
+};
+
+}  // namespace pg::belief

@@ -1,0 +1,34 @@
+// Static checks of a loaded domain (pgolog check): names, arities, constant
+// probabilities and weights, domains of values, ':=' placement, and the
+// GOLOG_rp restrictions on a belief-based main program.
+#pragma once
+#include <string>
+
+#include "domain/domain.hpp"
+#include "support/diagnostics.hpp"
+
+namespace pg::check {
+
+struct CheckOptions {
+  std::string main = "main";
+  bool require_main = false;  // report a missing main procedure
+  // GOLOG_rp check of main: Auto = when main uses bel/btest or process/2 exists.
+  enum class Rp { Off, Auto, On } rp = Rp::Auto;
+};
+
+// Reports every problem found to `diags` (all of them, with locations).
+void check_domain(const domain::Domain& d, support::Diagnostics& diags, const CheckOptions& opt);
+
+// Checks one formula / numeric expression given outside the files (--query, --watch).
+void check_expression(const domain::Domain& d, const syntax::SynTerm& t, support::Diagnostics& diags);
+
+// Checks a program given outside the files (REPL project(P) / run(P)); rp = GOLOG_rp restrictions.
+void check_program_term(const domain::Domain& d, const syntax::SynTerm& t, bool rp, support::Diagnostics& diags);
+
+// Whether the procedure `main` (transitively) uses bel or btest.
+bool uses_belief(const domain::Domain& d, const std::string& main);
+
+// True when `t` denotes a formula (probability query) rather than a number.
+bool is_formula(const domain::Domain& d, ast::T t);
+
+}  // namespace pg::check

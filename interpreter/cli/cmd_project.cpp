@@ -1,0 +1,258 @@
+#include <fmt/format.h>
+
+#include <nlohmann/json.hpp>
+
+#include "ast/printer.hpp"
+#include "cli/common.hpp"
+#include "projection/initial.hpp"
+#include "projection/report.hpp"
+#include "projection/closed_loop.hpp"
+#include "projection/sampling.hpp"
+#include "support/format.hpp"
+
+namespace pg::cli {
+
+using projection::QuerySpec;
+using projection::Report;
+
+namespace {
+
+nlohmann::ordered_json stats_json(const projection::Stats& s, bool full) {
+  nlohmann::ordered_json j;
+  j["configurations"] = s.configurations;
+  j["transitions"] = s.transitions;
+  if (full) {
+    j["merges"] = s.merges;
+    j["peak_configurations"] = s.peak_configurations;
+    j["peak_memory_kb"] = s.peak_rss_kb;
+  }
+  j["seconds"] = s.seconds;
+  return j;
+}
+
+void print_json(const Report& r, bool exact, bool full_stats) {
+  nlohmann::ordered_json j;
+  j["program"] = r.program;
+  j["final"] = support::json_round(r.final);
+  j["blocked"] = support::json_round(r.blocked);
+  j["cut"] = support::json_round(r.cut);
+  if (exact) {
+    j["final_exact"] = r.final_exact;
+    j["blocked_exact"] = r.blocked_exact;
+    j["cut_exact"] = r.cut_exact;
+  }
+  if (r.samples) j["samples"] = *r.samples;
+  if (r.seed) j["seed"] = *r.seed;
+  nlohmann::ordered_json qs = nlohmann::ordered_json::array();
+  for (auto& q : r.queries) {
+    nlohmann::ordered_json x;
+    x["name"] = q.name;
+    x["formula"] = q.formula;
+    x["kind"] = q.probability ? "probability" : "expectation";
+    if (q.value)
+      x["value"] = support::json_round(*q.value);
+    else
+      x["value"] = nullptr;
+    if (exact) x["exact"] = q.value ? nlohmann::ordered_json(q.exact) : nlohmann::ordered_json(nullptr);
+    if (q.interval)
+      x["interval"] = {support::json_round(q.interval->first), support::json_round(q.interval->second)};
+    qs.push_back(x);
+  }
+  j["queries"] = qs;
+  j["stats"] = stats_json(r.stats, full_stats);
+  std::cout << j.dump() << "\n";
+}
+
+std::string with_exact(double v, const std::string& ex, bool exact) {
+  std::string s = support::fmt_num(v);
+  if (exact && !ex.empty() && ex != s) s += "  (" + ex + ")";
+  return s;
+}
+
+void print_text(const Report& r, const std::string& file, size_t nstarts, bool exact, bool stats) {
+  std::cout << fmt::format("projection of '{}' in {} from {} initial situation{}{}\n", r.program, file, nstarts,
+                           nstarts == 1 ? "" : "s",
+                           r.samples ? fmt::format(" ({} samples, seed {})", *r.samples, *r.seed) : "");
+  std::cout << fmt::format("  final    {}\n", with_exact(r.final, r.final_exact, exact));
+  std::cout << fmt::format("  blocked  {}\n", with_exact(r.blocked, r.blocked_exact, exact));
+  std::cout << fmt::format("  cut      {}\n", with_exact(r.cut, r.cut_exact, exact));
+  if (!r.queries.empty()) {
+    size_t w = 4, wf = 7;
+    for (auto& q : r.queries) w = std::max(w, q.name.size()), wf = std::max(wf, q.formula.size());
+    std::cout << "queries\n";
+    for (auto& q : r.queries) {
+      std::string v = q.value ? with_exact(*q.value, q.exact, exact) : "none (no final run)";
+      if (q.interval)
+        v += fmt::format("  95% [{}, {}]", support::fmt_num(q.interval->first), support::fmt_num(q.interval->second));
+      std::cout << fmt::format("  {:<{}}  {:<{}}  {:<11}  {}\n", q.name, w, q.formula, wf,
+                               q.probability ? "probability" : "expectation", v);
+    }
+  }
+  if (stats) {
+    auto& s = r.stats;
+    std::cout << fmt::format(
+        "stats\n  configurations       {}\n  transitions          {}\n  merges               {}\n"
+        "  peak configurations  {}\n  peak memory          {} KiB\n  seconds              {:.6f}\n",
+        s.configurations, s.transitions, s.merges, s.peak_configurations, s.peak_rss_kb, s.seconds);
+  }
+}
+
+}  // namespace
+
+int cmd_project(const std::vector<std::string>& args) {
+  po::options_description opts("Options");
+  opts.add_options()("help,h", "show this help")
+      ("main", po::value<std::string>()->default_value("main"), "entry procedure")
+      ("query", po::value<std::vector<std::string>>(), "a query/2 name, a formula (probability) or a numeric expression (expected value); repeatable; default: every query/2 clause")
+      ("horizon", po::value<std::string>(), "cut runs whose clock would pass T")
+      ("max-steps", po::value<uint64_t>(), "cut runs longer than N transitions")
+      ("exact", "exact rational arithmetic; probabilities also printed as fractions")
+      ("samples", po::value<uint64_t>(), "Monte Carlo projection with N sampled runs (95% intervals)")
+      ("seed", po::value<uint64_t>(), "random seed for --samples (default: from the clock; always printed)")
+      ("threads", po::value<unsigned>()->default_value(1), "worker threads for --samples")
+      ("traces", po::value<size_t>(), "also print the K most probable runs, action by action")
+      ("max-configs", po::value<uint64_t>(), "stop with an error once N configurations are live")
+      ("no-merge", "enumerate runs without merging equal configurations (the naive method)")
+      ("stats", "print configurations, transitions, merges, peak configurations, peak memory, seconds")
+      ("format", po::value<std::string>()->default_value("text"), "output format: text or json")
+      ("file", po::value<std::string>(), "input file");
+  po::positional_options_description pos;
+  pos.add("file", 1);
+  po::variables_map vm;
+  int rc = parse_options("project", "FILE [options]\n\nProbabilistic projection (the paper's doPr) of the main program, from every initial situation.", opts, pos, args, vm);
+  if (rc >= 0) return rc;
+  if (!vm.count("file")) return usage_error("project", "no input file");
+  std::string format = vm["format"].as<std::string>();
+  if (format != "text" && format != "json") return usage_error("project", "--format must be text or json");
+  bool exact = vm.count("exact") > 0;
+  projection::Limits lim;
+  if (vm.count("horizon")) {
+    auto h = support::Num::parse(vm["horizon"].as<std::string>());
+    if (!h) return usage_error("project", "--horizon needs a non-negative number, got '" + vm["horizon"].as<std::string>() + "'");
+    lim.horizon = *h;
+  }
+  if (vm.count("max-steps")) lim.max_steps = vm["max-steps"].as<uint64_t>();
+  if (vm.count("max-configs")) lim.max_configs = vm["max-configs"].as<uint64_t>();
+  if (vm.count("samples") && vm.count("no-merge")) return usage_error("project", "--samples and --no-merge exclude each other");
+  if (vm.count("samples") && vm["samples"].as<uint64_t>() == 0) return usage_error("project", "--samples needs N >= 1");
+  if (vm["threads"].as<unsigned>() == 0) return usage_error("project", "--threads needs K >= 1");
+  std::string file = vm["file"].as<std::string>();
+  std::string main = vm["main"].as<std::string>();
+
+  domain::Domain d;
+  support::Diagnostics diags;
+  if (!load_domain({file}, d, diags)) {
+    print_diags(diags);
+    return kFail;
+  }
+  check::CheckOptions co;
+  co.main = main;
+  co.require_main = true;
+  bool closed = check::uses_belief(d, main);
+  co.rp = closed ? check::CheckOptions::Rp::On : check::CheckOptions::Rp::Off;
+  check::check_domain(d, diags, co);
+  std::vector<QuerySpec> qs;
+  if (vm.count("query")) {
+    for (auto& qtext : vm["query"].as<std::vector<std::string>>()) {
+      bool named = false;
+      for (auto& q : d.queries)
+        if (q.name == qtext) {
+          qs.push_back({q.name, q.expr});
+          named = true;
+        }
+      if (named) continue;
+      ast::T t;
+      if (parse_cli_term("query", qtext, d, t, diags)) qs.push_back({qtext, t});
+    }
+  } else {
+    for (auto& q : d.queries) qs.push_back({q.name, q.expr});
+  }
+  if (diags.has_errors()) {
+    print_diags(diags);
+    return kFail;
+  }
+  print_diags(diags);  // warnings
+
+  semantics::Engine e(d);
+  try {
+    auto init = projection::initial_situations(e);
+    ast::T mainp = ast::atom(main);
+    ast::T prog = d.has_processes() ? ast::compound("withPol", {ast::atom(ast::names().kernel), mainp}) : mainp;
+    Report r;
+    if (vm.count("samples")) {
+      projection::SampleOptions so;
+      so.samples = vm["samples"].as<uint64_t>();
+      so.seed = vm.count("seed") ? vm["seed"].as<uint64_t>() : projection::clock_seed();
+      so.threads = vm["threads"].as<unsigned>();
+      so.closed_loop = closed;
+      so.progress = isatty(2) != 0;
+      r = projection::project_sampled(d, init, prog, lim, qs, so);
+    } else if (closed) {
+      r = exact ? projection::project_closed_loop<support::Rational>(e, init, prog, lim, qs, vm.count("no-merge") > 0, true)
+                : projection::project_closed_loop<double>(e, init, prog, lim, qs, vm.count("no-merge") > 0, false);
+    } else {
+      projection::PlainStepper st(e);
+      std::vector<projection::Start> starts;
+      for (auto& [w, s] : init) starts.push_back({w, projection::Config{prog, s, nullptr, 0}});
+      bool naive = vm.count("no-merge") > 0;
+      if (exact) {
+        auto o = naive ? projection::project_naive<support::Rational>(st, starts, lim)
+                       : projection::project_exact<support::Rational>(st, starts, lim);
+        if (o.error) throw semantics::RuntimeError{o.error_loc, o.error_message};
+        r = projection::make_report(e, o, qs, true, nullptr);
+      } else {
+        auto o = naive ? projection::project_naive<double>(st, starts, lim) : projection::project_exact<double>(st, starts, lim);
+        if (o.error) throw semantics::RuntimeError{o.error_loc, o.error_message};
+        r = projection::make_report(e, o, qs, false, nullptr);
+      }
+    }
+    r.program = main;
+    if (format == "json")
+      print_json(r, exact, vm.count("stats") > 0);
+    else
+      print_text(r, file, init.size(), exact, vm.count("stats") > 0);
+    if (vm.count("traces")) {
+      projection::PlainStepper st(e);
+      std::vector<projection::Start> starts;
+      for (auto& [w, s] : init) starts.push_back({w, projection::Config{prog, s, nullptr, 0}});
+      std::string err;
+      support::Loc eloc;
+      if (closed) {
+        std::cerr << "pgolog project: note: --traces is not available for closed-loop projection yet\n";
+      } else {
+        auto traces = projection::most_probable_runs(st, starts, lim, vm["traces"].as<size_t>(), exact, err, eloc);
+        if (!err.empty()) throw semantics::RuntimeError{eloc, err};
+        if (format == "json") {
+          nlohmann::ordered_json arr = nlohmann::ordered_json::array();
+          for (auto& t : traces) {
+            nlohmann::ordered_json x;
+            x["probability"] = support::json_round(t.p);
+            if (exact) x["exact"] = t.exact;
+            x["status"] = t.status;
+            x["initial"] = t.start_index;
+            nlohmann::ordered_json steps = nlohmann::ordered_json::array();
+            for (auto& s : t.steps) steps.push_back({{"t", support::json_round(s.time.to_double())}, {"action", ast::show(s.action)}});
+            x["actions"] = steps;
+            arr.push_back(x);
+          }
+          std::cout << nlohmann::ordered_json({{"traces", arr}}).dump() << "\n";
+        } else {
+          std::cout << "most probable runs\n";
+          size_t i = 0;
+          for (auto& t : traces) {
+            std::cout << fmt::format("  #{} p={}{} {} (initial situation {})\n", ++i, support::fmt_num(t.p),
+                                     exact ? " (" + t.exact + ")" : "", t.status, t.start_index + 1);
+            for (auto& s : t.steps) std::cout << fmt::format("      t={:<8} {}\n", s.time.to_string(), ast::show(s.action));
+          }
+        }
+      }
+    }
+  } catch (const semantics::RuntimeError& err) {
+    std::cout.flush();
+    print_runtime_error(err);
+    return kFail;
+  }
+  return kOk;
+}
+
+}  // namespace pg::cli

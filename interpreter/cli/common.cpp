@@ -1,0 +1,69 @@
+#include "cli/common.hpp"
+
+#include <unistd.h>
+
+#include <cstdlib>
+
+#include "grammar/parser.hpp"
+
+namespace pg::cli {
+
+bool colour_stderr() { return isatty(2) && !std::getenv("NO_COLOR"); }
+
+void print_diags(support::Diagnostics& diags) {
+  diags.sort();
+  std::cerr << support::render_all(diags, colour_stderr());
+  std::cerr.flush();
+}
+
+int usage_error(const std::string& cmd, const std::string& msg) {
+  std::cerr << "pgolog" << (cmd.empty() ? "" : " " + cmd) << ": error: " << msg << "\n"
+            << "Try 'pgolog" << (cmd.empty() ? "" : " " + cmd) << " --help'.\n";
+  return kUsage;
+}
+
+bool load_domain(const std::vector<std::string>& files, domain::Domain& d, support::Diagnostics& diags) {
+  domain::load_stdlib(d, diags);
+  domain::LoadOptions opt;
+  for (auto& f : files) domain::load_file(d, f, diags, opt);
+  domain::finish(d);
+  return !diags.has_errors();
+}
+
+bool parse_cli_term(const std::string& what, const std::string& text, const domain::Domain& d, ast::T& out,
+                    support::Diagnostics& diags, bool as_program) {
+  uint32_t id = support::sources().add("<" + what + ">", "", text);
+  syntax::SynTerm t;
+  size_t before = diags.error_count();
+  if (!syntax::parse_term(id, t, diags)) return false;
+  if (as_program)
+    check::check_program_term(d, t, false, diags);
+  else
+    check::check_expression(d, t, diags);
+  out = domain::lower(t, diags);
+  return diags.error_count() == before;
+}
+
+void print_runtime_error(const semantics::RuntimeError& e) {
+  support::Diagnostics ds;
+  ds.error(e.loc, e.message);
+  print_diags(ds);
+}
+
+int parse_options(const std::string& cmd, const std::string& usage, const po::options_description& opts,
+                  const po::positional_options_description& pos, const std::vector<std::string>& args,
+                  po::variables_map& vm) {
+  try {
+    po::store(po::command_line_parser(args).options(opts).positional(pos).run(), vm);
+    if (vm.count("help")) {
+      std::cout << "Usage: pgolog " << cmd << " " << usage << "\n\n" << opts << "\n";
+      return kOk;
+    }
+    po::notify(vm);
+  } catch (const po::error& e) {
+    return usage_error(cmd, e.what());
+  }
+  return -1;
+}
+
+}  // namespace pg::cli

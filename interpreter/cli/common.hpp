@@ -1,0 +1,43 @@
+// Shared pieces of the subcommands: loading and checking a domain, printing
+// diagnostics, usage errors. Only cli/ writes to stdout and stderr.
+#pragma once
+#include <boost/program_options.hpp>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "check/checker.hpp"
+#include "domain/domain.hpp"
+#include "semantics/engine.hpp"
+#include "support/diagnostics.hpp"
+
+namespace pg::cli {
+
+namespace po = boost::program_options;
+
+constexpr int kOk = 0, kFail = 1, kUsage = 2;
+
+bool colour_stderr();
+void print_diags(support::Diagnostics& diags);
+// Prints "pgolog CMD: error: MSG" and the help hint; returns kUsage.
+int usage_error(const std::string& cmd, const std::string& msg);
+
+// Loads the stdlib and the files, finishes the domain. Prints diagnostics.
+bool load_domain(const std::vector<std::string>& files, domain::Domain& d, support::Diagnostics& diags);
+// Parses a formula/expression given on the command line (named `what`).
+bool parse_cli_term(const std::string& what, const std::string& text, const domain::Domain& d, ast::T& out,
+                    support::Diagnostics& diags, bool as_program = false);
+// Prints a runtime error as a diagnostic.
+void print_runtime_error(const semantics::RuntimeError& e);
+
+// Parses `args` into `vm`; returns -1 to continue, else an exit code (help printed, or usage error).
+int parse_options(const std::string& cmd, const std::string& usage, const po::options_description& opts,
+                  const po::positional_options_description& pos, const std::vector<std::string>& args,
+                  po::variables_map& vm);
+
+int cmd_check(const std::vector<std::string>& args);
+int cmd_project(const std::vector<std::string>& args);
+int cmd_run(const std::vector<std::string>& args);
+int cmd_repl(const std::vector<std::string>& args);
+
+}  // namespace pg::cli

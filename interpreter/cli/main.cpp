@@ -1,0 +1,89 @@
+// pgolog: the command-line entry point. Runs the real work on a thread with
+// a large stack so that deeply nested programs give errors, not crashes.
+#include <pthread.h>
+
+#include <cstring>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "cli/common.hpp"
+
+namespace {
+
+const char* kHelp =
+    "pgolog - an interpreter for pGOLOG and GOLOG_rp (Grosskreutz & Lakemeyer)\n"
+    "\n"
+    "Usage: pgolog COMMAND [options]\n"
+    "\n"
+    "Commands:\n"
+    "  check FILE...      parse and statically check a domain\n"
+    "  project FILE       probabilistic projection (doPr) of the main program\n"
+    "  run FILE           online execution of a belief-based GOLOG_rp program\n"
+    "  repl [FILE...]     interactive session on a domain's beliefs\n"
+    "\n"
+    "Every command takes --help. Exit codes: 0 success, 1 the program or model\n"
+    "failed (parse, check or runtime error), 2 bad command-line usage.\n";
+
+struct Args {
+  std::vector<std::string> argv;
+  int rc = 0;
+};
+
+int real_main(const std::vector<std::string>& argv) {
+  using namespace pg::cli;
+  if (argv.size() < 2) {
+    std::cerr << kHelp;
+    return kUsage;
+  }
+  const std::string& cmd = argv[1];
+  std::vector<std::string> rest(argv.begin() + 2, argv.end());
+  if (cmd == "--help" || cmd == "-h" || cmd == "help") {
+    std::cout << kHelp;
+    return kOk;
+  }
+  if (cmd == "--version") {
+    std::cout << "pgolog " << PGOLOG_VERSION << "\n";
+    return kOk;
+  }
+  if (cmd == "check") return cmd_check(rest);
+  if (cmd == "project") return cmd_project(rest);
+  if (cmd == "run") return cmd_run(rest);
+  if (cmd == "repl") return cmd_repl(rest);
+  return usage_error("", "unknown command '" + cmd + "' (expected check, project, run or repl)");
+}
+
+void* thread_main(void* p) {
+  auto* a = static_cast<Args*>(p);
+  try {
+    a->rc = real_main(a->argv);
+  } catch (const std::bad_alloc&) {
+    std::cerr << "pgolog: error: out of memory (try --max-configs N to stop earlier, or --samples N)\n";
+    a->rc = 1;
+  } catch (const pg::semantics::RuntimeError& e) {
+    pg::cli::print_runtime_error(e);
+    a->rc = 1;
+  } catch (const std::exception& e) {
+    std::cerr << "pgolog: internal error: " << e.what() << "\n";
+    a->rc = 1;
+  }
+  std::cout.flush();
+  return nullptr;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args a;
+  a.argv.assign(argv, argv + argc);
+  pthread_attr_t attr;
+  pthread_attr_init(&attr);
+  pthread_attr_setstacksize(&attr, size_t(1) << 30);  // 1 GiB, reserved lazily
+  pthread_t th;
+  if (pthread_create(&th, &attr, thread_main, &a) != 0) {
+    thread_main(&a);
+  } else {
+    pthread_join(th, nullptr);
+  }
+  return a.rc;
+}

@@ -1,0 +1,145 @@
+// The loaded domain: declarations of fluents, actions, procedures, processes,
+// initial values and queries, lowered from the syntax tree to core terms.
+#pragma once
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "ast/term.hpp"
+#include "grammar/syntax.hpp"
+#include "support/diagnostics.hpp"
+
+namespace pg::domain {
+
+using ast::Sym;
+using ast::T;
+using support::Loc;
+using support::Num;
+
+// name/arity packed in one integer.
+inline uint64_t sig(Sym name, uint32_t arity) { return (uint64_t(name) << 8) | arity; }
+std::string sig_text(Sym name, uint32_t arity);  // "foo/2"
+
+enum class FluentType { Bool, Number, Enum, Any };
+
+struct FluentDecl {
+  Sym name = 0;
+  uint32_t arity = 0;
+  std::vector<T> param_domains;  // per argument: a domain-name atom, a list, or a variable
+  FluentType type = FluentType::Bool;
+  std::vector<T> values;  // for Enum: the allowed constants
+  bool observable = false;
+  bool builtin = false;
+  Loc loc;
+  const syntax::SynTerm* syn = nullptr;
+};
+
+struct ActionDecl {
+  Sym name = 0;
+  uint32_t arity = 0;
+  T head = nullptr;     // e.g. goto(L)
+  T effects = nullptr;  // list of effects (nil when none)
+  Loc loc;
+  const syntax::SynTerm* syn = nullptr;
+};
+
+struct PossDecl {
+  T head = nullptr;
+  T cond = nullptr;
+  Loc loc;
+};
+
+struct ProcDecl {
+  Sym name = 0;
+  uint32_t arity = 0;
+  T head = nullptr;
+  std::vector<Sym> params;
+  T body = nullptr;
+  Loc loc;
+  bool from_stdlib = false;
+  const syntax::SynTerm* syn = nullptr;
+};
+
+struct InitDecl {
+  T fluent = nullptr;  // ground fluent key
+  std::vector<std::pair<Num, T>> dist;  // (weight, value); one entry when certain
+  Loc loc;
+  const syntax::SynTerm* syn = nullptr;
+};
+
+struct ProcessDecl {
+  T name = nullptr;   // the atom sent to reg(fork)
+  T model = nullptr;  // the model program (usually a procedure call)
+  Loc loc;
+};
+
+struct QueryDecl {
+  std::string name;
+  T expr = nullptr;
+  Loc loc;
+};
+
+class Domain {
+ public:
+  Domain();
+
+  std::unordered_map<uint64_t, FluentDecl> fluents;
+  std::unordered_map<uint64_t, ActionDecl> actions;
+  std::unordered_map<uint64_t, std::vector<PossDecl>> poss;
+  std::unordered_map<uint64_t, ProcDecl> procs;
+  std::map<Sym, std::vector<T>> domains;  // finite domains by name
+  std::unordered_map<Sym, Loc> domain_locs;
+  std::vector<InitDecl> inits;
+  std::vector<std::pair<T, Loc>> initial_beliefs;
+  std::vector<ProcessDecl> processes;
+  std::vector<QueryDecl> queries;
+  std::vector<std::pair<T, Loc>> observable_decls;
+  // Every clause read, in order (syntax kept for the checker).
+  std::vector<std::unique_ptr<syntax::SynTerm>> clauses;
+
+  const FluentDecl* fluent(Sym name, uint32_t arity) const;
+  const ActionDecl* action(Sym name, uint32_t arity) const;
+  const ProcDecl* proc(Sym name, uint32_t arity) const;
+  bool is_builtin_action(Sym name, uint32_t arity) const;
+  // The value a fluent key has when nothing set it.
+  T default_value(T key) const;
+  // Elements of a domain given as a domain name or a list; nullopt if unknown.
+  std::optional<std::vector<T>> domain_elems(T d) const;
+  bool has_processes() const { return !processes.empty(); }
+  // Whether `key` (ground fluent term) is directly observable.
+  bool observable(T key) const;
+
+ private:
+  void add_builtins();
+};
+
+// Options for loading.
+struct LoadOptions {
+  bool with_stdlib = true;
+  bool allow_redefine = false;  // REPL: a new definition replaces the old one
+};
+
+// Lowers a syntax term to an interned core term (recording locations).
+T lower(const syntax::SynTerm& s, support::Diagnostics& diags);
+
+// Loads clauses of one parsed source into `d`. Includes are resolved relative
+// to `base_dir`. Redefinitions are reported (errors, or notes when allowed).
+// `redefined` (optional) receives "procedure 'p/0'"-style names that replaced old ones.
+void load_clauses(Domain& d, std::vector<syntax::SynTerm> clauses, const std::string& base_dir,
+                  support::Diagnostics& diags, const LoadOptions& opt,
+                  std::vector<std::string>* redefined = nullptr, int include_depth = 0);
+
+// Reads, parses and loads a file ("-" = standard input).
+bool load_file(Domain& d, const std::string& path, support::Diagnostics& diags, const LoadOptions& opt);
+// Parses and loads source text under a display name.
+bool load_text(Domain& d, const std::string& name, const std::string& text, support::Diagnostics& diags,
+               const LoadOptions& opt, std::vector<std::string>* redefined = nullptr);
+// Loads the embedded stdlib (prelude).
+void load_stdlib(Domain& d, support::Diagnostics& diags);
+// Builds the kernel's dispatch procedure from the process/2 table. Call after loading.
+void finish(Domain& d);
+
+}  // namespace pg::domain

@@ -1,0 +1,144 @@
+#include "projection/closed_loop.hpp"
+
+#include <unordered_set>
+
+#include "ast/printer.hpp"
+
+namespace pg::projection {
+
+using semantics::RuntimeError;
+using semantics::TurnKind;
+using support::Rational;
+
+template <class W>
+Resolution ClosedStepper<W>::resolve(const Config& c) {
+  Resolution r;
+  using Node = belief::BeliefNode<W>;
+  const Node* b = static_cast<const Node*>(c.aux);
+  T prog = c.prog;
+  if (prog->op != ast::Op::WithPol) prog = ast::compound("withPol", {ast::names().t_nil, prog});
+  T world = prog->arg(0), ctrl = prog->arg(1);
+  State s = c.s;
+  belief::View<W> view(u_, b);
+  const semantics::BeliefView* saved = e_.belief();
+  struct Restore {
+    semantics::Engine& e;
+    const semantics::BeliefView* v;
+    ~Restore() { e.set_belief(v); }
+  } restore{e_, saved};
+  auto pack = [&](T w, T k) { return ast::compound("withPol", {w, k}); };
+  size_t silent = 0;
+  for (;;) {
+    if (++silent > 1000000) {
+      std::string what = "the program";
+      support::Loc l = describe_loop(ctrl, what);
+      throw RuntimeError{l, "no progress: " + what + " loops without executing an action"};
+    }
+    e_.set_belief(&view);
+    if (e_.final(ctrl, s)) {
+      r.kind = Resolution::Final;
+      r.at = Config{pack(world, ctrl), s, b, c.steps};
+      return r;
+    }
+    e_.set_belief(nullptr);
+    semantics::Turn tw = e_.turn(world, s);
+    if (tw.kind == TurnKind::Done) {
+      world = ast::names().t_nil;
+    } else if (tw.kind == TurnKind::Silent) {
+      world = tw.prog;
+      continue;
+    } else if (tw.kind == TurnKind::Step) {
+      r.kind = Resolution::Step;
+      r.at = Config{pack(world, ctrl), s, b, c.steps};
+      r.n = tw.n;
+      for (int i = 0; i < tw.n; ++i) {
+        const auto& br = tw.br[i];
+        const Node* nb = b;
+        if (br.action && e_.is_reply(br.action)) {
+          auto ob = u_.observe(b, br.action, s->start);
+          if (!ob)
+            throw RuntimeError{{}, "the controller's model gives the world's " + ast::show(br.action) +
+                                       " probability 0 at t=" + s->start.to_string()};
+          nb = *ob;
+        }
+        r.ch[i] = Child{br.p, Config{pack(br.prog, ctrl), br.s, nb, c.steps}, br.action, false};
+      }
+      return r;
+    }
+    // The world waits: the controller's turn.
+    e_.set_belief(&view);
+    semantics::Turn tc = e_.turn(ctrl, s);
+    e_.set_belief(nullptr);
+    if (tc.kind == TurnKind::Silent) {
+      if (tc.printed) r.printed.push_back(tc.printed);
+      ctrl = tc.prog;
+      continue;
+    }
+    if (tc.kind == TurnKind::Done) {  // unreachable: Final(ctrl) was checked
+      r.kind = Resolution::Final;
+      r.at = Config{pack(world, ctrl), s, b, c.steps};
+      return r;
+    }
+    if (tc.kind == TurnKind::Step) {
+      r.kind = Resolution::Step;
+      r.at = Config{pack(world, ctrl), s, b, c.steps};
+      r.n = tc.n;
+      for (int i = 0; i < tc.n; ++i) {
+        const auto& br = tc.br[i];
+        const Node* nb = br.action ? u_.act(b, br.action, s->start) : b;
+        r.ch[i] = Child{br.p, Config{pack(world, br.prog), br.s, nb, c.steps}, br.action, true};
+      }
+      return r;
+    }
+    // Both wait.
+    std::optional<Num> wake;
+    if (tw.kind == TurnKind::Wait) wake = tw.wake;
+    if (tc.wake && (!wake || *tc.wake < *wake)) wake = tc.wake;
+    r.at = Config{pack(world, ctrl), s, b, c.steps};
+    if (!wake) {
+      r.kind = Resolution::Blocked;
+      return r;
+    }
+    r.kind = Resolution::Jump;
+    r.time = *wake;
+    r.at.s = semantics::with_start(s, *wake);
+    r.at.aux = u_.act(b, ast::compound("tUpdate", {ast::number(*wake)}), *wake);
+    return r;
+  }
+}
+
+template <class W>
+std::vector<Start> closed_loop_starts(belief::Updater<W>& u, const std::vector<std::pair<Num, State>>& init, T prog) {
+  auto b0 = u.initial(init);
+  if (prog->op != ast::Op::WithPol) prog = ast::compound("withPol", {ast::atom(ast::names().kernel), prog});
+  std::vector<Start> starts;
+  for (auto& [w, s] : init) starts.push_back(Start{w, Config{prog, s, b0, 0}});
+  return starts;
+}
+
+template <class W>
+Report project_closed_loop(semantics::Engine& e, const std::vector<std::pair<Num, State>>& init, T prog,
+                           const Limits& lim, const std::vector<QuerySpec>& qs, bool naive, bool exact) {
+  belief::Updater<W> u(e);
+  ClosedStepper<W> st(e, u);
+  auto starts = closed_loop_starts(u, init, prog);
+  Outcome<W> o = naive ? project_naive<W>(st, starts, lim) : project_exact<W>(st, starts, lim);
+  if (o.error) throw RuntimeError{o.error_loc, o.error_message};
+  std::vector<std::unique_ptr<belief::View<W>>> views;
+  auto bel = [&](const void* aux) -> const semantics::BeliefView* {
+    views.push_back(std::make_unique<belief::View<W>>(u, static_cast<belief::Belief<W>>(aux)));
+    return views.back().get();
+  };
+  return make_report<W>(e, o, qs, exact, bel);
+}
+
+template class ClosedStepper<double>;
+template class ClosedStepper<Rational>;
+template std::vector<Start> closed_loop_starts<double>(belief::Updater<double>&, const std::vector<std::pair<Num, State>>&, T);
+template std::vector<Start> closed_loop_starts<Rational>(belief::Updater<Rational>&, const std::vector<std::pair<Num, State>>&, T);
+template Report project_closed_loop<double>(semantics::Engine&, const std::vector<std::pair<Num, State>>&, T,
+                                            const Limits&, const std::vector<QuerySpec>&, bool, bool);
+template Report project_closed_loop<Rational>(semantics::Engine&, const std::vector<std::pair<Num, State>>&, T,
+                                              const Limits&, const std::vector<QuerySpec>&, bool, bool);
+
+}  // namespace pg::projection

@@ -1,0 +1,38 @@
+// Closed-loop projection of belief-based programs (LANGUAGE.md §6): the
+// world (kernel and process models, with priority) and the controller (the
+// main program, whose bel/btest tests read its own belief state) run as
+// withPol(kernelProc, Main); the controller's belief is updated from its own
+// actions, the clock's tUpdates and the world's replies.
+#pragma once
+#include <vector>
+
+#include "belief/belief.hpp"
+#include "projection/exact.hpp"
+#include "projection/report.hpp"
+
+namespace pg::projection {
+
+template <class W>
+class ClosedStepper : public Stepper {
+ public:
+  ClosedStepper(semantics::Engine& e, belief::Updater<W>& u) : e_(e), u_(u) {}
+  // c.prog is withPol(World, Controller); c.aux the controller's belief.
+  Resolution resolve(const Config& c) override;
+  semantics::Engine& engine() override { return e_; }
+
+ private:
+  semantics::Engine& e_;
+  belief::Updater<W>& u_;
+};
+
+// The starting configurations of a closed loop: one per initial situation,
+// all sharing the prior belief.
+template <class W>
+std::vector<Start> closed_loop_starts(belief::Updater<W>& u, const std::vector<std::pair<Num, State>>& init, T prog);
+
+// Exact (or naive) closed-loop projection of `prog` = withPol(kernelProc, Main).
+template <class W>
+Report project_closed_loop(semantics::Engine& e, const std::vector<std::pair<Num, State>>& init, T prog,
+                           const Limits& lim, const std::vector<QuerySpec>& qs, bool naive, bool exact);
+
+}  // namespace pg::projection

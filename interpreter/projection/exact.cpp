@@ -1,0 +1,362 @@
+#include "projection/exact.hpp"
+
+#include <chrono>
+#include <fstream>
+#include <memory>
+#include <queue>
+#include <unordered_map>
+
+#include "ast/printer.hpp"
+
+namespace pg::projection {
+
+using semantics::RuntimeError;
+using support::Rational;
+using support::weight_from;
+
+uint64_t peak_rss_kb() {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("VmHWM:", 0) == 0) return std::stoull(line.substr(6));
+  return 0;
+}
+
+namespace {
+
+struct NumLess {
+  bool operator()(const Num& a, const Num& b) const { return a < b; }
+};
+
+template <class W>
+void add_end(std::vector<EndMass<W>>& v, std::unordered_map<Config, size_t, ConfigHash>& idx, const Config& c,
+             const W& w) {
+  Config k{nullptr, c.s, c.aux, 0};
+  auto it = idx.find(k);
+  if (it == idx.end()) {
+    idx.emplace(k, v.size());
+    v.push_back(EndMass<W>{c.s, c.aux, w});
+  } else {
+    v[it->second].w += w;
+  }
+}
+
+template <class W>
+struct Node {
+  Config key;
+  W w{};
+  Resolution res;
+  int child_idx[2] = {-1, -1};
+  uint8_t colour = 0;  // 0 new, 1 on stack, 2 done
+  bool cut = false;    // --max-steps reached before a step
+};
+
+}  // namespace
+
+template <class W>
+Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Limits& lim) {
+  auto t0 = std::chrono::steady_clock::now();
+  Outcome<W> out;
+  using Bucket = std::unordered_map<Config, W, ConfigHash>;
+  std::map<Num, Bucket, NumLess> agenda;
+  std::unordered_map<Config, size_t, ConfigHash> fidx, bidx;
+  uint64_t live_agenda = 0;
+  for (auto& s : starts) {
+    auto& b = agenda[s.c.s->start];
+    auto [it, fresh] = b.emplace(s.c, weight_from<W>(s.w));
+    if (!fresh) it->second += weight_from<W>(s.w), ++out.stats.merges;
+    else ++live_agenda;
+  }
+  const bool track_steps = lim.max_steps.has_value();
+  std::vector<Node<W>> nodes;
+  std::unordered_map<Config, int, ConfigHash> index;
+  std::vector<int> order, stack;
+  try {
+    while (!agenda.empty()) {
+      auto first = agenda.begin();
+      Bucket bucket = std::move(first->second);
+      agenda.erase(first);
+      live_agenda -= bucket.size();
+      nodes.clear();
+      index.clear();
+      order.clear();
+      // Roots, in a deterministic order (by program/state ids).
+      std::vector<std::pair<Config, W>> roots(bucket.begin(), bucket.end());
+      std::sort(roots.begin(), roots.end(), [](auto& a, auto& b) {
+        if (a.first.prog->id != b.first.prog->id) return a.first.prog->id < b.first.prog->id;
+        if (a.first.s->id != b.first.s->id) return a.first.s->id < b.first.s->id;
+        if (a.first.aux != b.first.aux) return std::less<const void*>()(a.first.aux, b.first.aux);
+        return a.first.steps < b.first.steps;
+      });
+      auto get = [&](const Config& c) -> int {
+        auto [it, fresh] = index.emplace(c, static_cast<int>(nodes.size()));
+        if (fresh) {
+          nodes.push_back(Node<W>{});
+          nodes.back().key = c;
+          ++out.stats.configurations;
+        } else {
+          ++out.stats.merges;
+        }
+        return it->second;
+      };
+      for (auto& [c, w] : roots) {
+        int i = get(c);
+        nodes[static_cast<size_t>(i)].w += w;
+      }
+      size_t nroots = nodes.size();
+      // Depth-first expansion; a back edge is a loop that makes no progress in time.
+      for (size_t r = 0; r < nroots; ++r) {
+        if (nodes[r].colour) continue;
+        stack.push_back(static_cast<int>(r));
+        while (!stack.empty()) {
+          int i = stack.back();
+          auto& n = nodes[static_cast<size_t>(i)];
+          if (n.colour == 0) {
+            n.colour = 1;
+            Resolution res = st.resolve(n.key);
+            uint32_t steps = n.key.steps;
+            bool cut = res.kind == Resolution::Step && track_steps && steps >= *lim.max_steps;
+            nodes[static_cast<size_t>(i)].cut = cut;
+            if (res.kind == Resolution::Step && !cut) {
+              for (int k = 0; k < res.n; ++k) {
+                Config c = res.ch[k].c;
+                c.steps = track_steps ? steps + 1 : 0;
+                int j = get(c);
+                nodes[static_cast<size_t>(i)].child_idx[k] = j;
+                ++out.stats.transitions;
+                auto& cn = nodes[static_cast<size_t>(j)];
+                if (cn.colour == 1) {
+                  std::string what = "the program";
+                  support::Loc l = describe_loop(cn.key.prog, what);
+                  throw RuntimeError{l, "no progress: " + what + " returns to the same configuration at time " +
+                                            cn.key.s->start.to_string() +
+                                            " without time passing (an infinite loop; give --max-steps N to cut such runs)"};
+                }
+                if (cn.colour == 0) stack.push_back(j);
+              }
+            }
+            nodes[static_cast<size_t>(i)].res = std::move(res);
+            if (lim.max_configs && nodes.size() + live_agenda > *lim.max_configs)
+              throw RuntimeError{{}, "more than " + std::to_string(*lim.max_configs) +
+                                         " configurations are live (--max-configs); projection stopped"};
+          } else {
+            if (n.colour == 1) {
+              n.colour = 2;
+              order.push_back(i);
+            }
+            stack.pop_back();
+          }
+        }
+      }
+      out.stats.peak_configurations = std::max<uint64_t>(out.stats.peak_configurations, nodes.size() + live_agenda);
+      // Propagate weights in topological order (reverse post-order).
+      for (size_t oi = order.size(); oi-- > 0;) {
+        auto& n = nodes[static_cast<size_t>(order[oi])];
+        if (support::is_zero(n.w)) continue;
+        if (n.cut) {
+          out.cut += n.w;
+          continue;
+        }
+        switch (n.res.kind) {
+          case Resolution::Final:
+            out.final += n.w;
+            add_end(out.finals, fidx, n.res.at, n.w);
+            break;
+          case Resolution::Blocked:
+            out.blocked += n.w;
+            add_end(out.blockeds, bidx, n.res.at, n.w);
+            break;
+          case Resolution::Jump: {
+            ++out.stats.transitions;
+            if (lim.horizon && *lim.horizon < n.res.time) {
+              out.cut += n.w;
+              break;
+            }
+            Config c = n.res.at;
+            auto [it, fresh] = agenda[n.res.time].emplace(c, n.w);
+            if (!fresh) {
+              it->second += n.w;
+              ++out.stats.merges;
+            } else {
+              ++live_agenda;
+            }
+            break;
+          }
+          case Resolution::Step:
+            for (int k = 0; k < n.res.n; ++k) {
+              auto& cn = nodes[static_cast<size_t>(n.child_idx[k])];
+              cn.w += n.w * weight_from<W>(n.res.ch[k].p);
+            }
+            break;
+        }
+      }
+    }
+  } catch (const RuntimeError& e) {
+    out.error = true;
+    out.error_loc = e.loc;
+    out.error_message = e.message;
+  }
+  out.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.stats.peak_rss_kb = peak_rss_kb();
+  return out;
+}
+
+template <class W>
+Outcome<W> project_naive(Stepper& st, const std::vector<Start>& starts, const Limits& lim) {
+  auto t0 = std::chrono::steady_clock::now();
+  Outcome<W> out;
+  std::unordered_map<Config, size_t, ConfigHash> fidx, bidx;
+  struct Item {
+    Config c;
+    W w;
+    uint64_t steps;
+    uint64_t same_time;
+  };
+  std::vector<Item> stack;
+  for (size_t i = starts.size(); i-- > 0;) stack.push_back(Item{starts[i].c, weight_from<W>(starts[i].w), 0, 0});
+  try {
+    while (!stack.empty()) {
+      Item it = std::move(stack.back());
+      stack.pop_back();
+      ++out.stats.configurations;
+      out.stats.peak_configurations = std::max<uint64_t>(out.stats.peak_configurations, stack.size() + 1);
+      if (lim.max_configs && stack.size() + 1 > *lim.max_configs)
+        throw RuntimeError{{}, "more than " + std::to_string(*lim.max_configs) +
+                                   " configurations are live (--max-configs); projection stopped"};
+      Resolution r = st.resolve(it.c);
+      switch (r.kind) {
+        case Resolution::Final:
+          out.final += it.w;
+          add_end(out.finals, fidx, r.at, it.w);
+          break;
+        case Resolution::Blocked:
+          out.blocked += it.w;
+          add_end(out.blockeds, bidx, r.at, it.w);
+          break;
+        case Resolution::Jump:
+          ++out.stats.transitions;
+          if (lim.horizon && *lim.horizon < r.time) {
+            out.cut += it.w;
+          } else {
+            stack.push_back(Item{r.at, it.w, it.steps, 0});
+          }
+          break;
+        case Resolution::Step:
+          if (lim.max_steps && it.steps >= *lim.max_steps) {
+            out.cut += it.w;
+            break;
+          }
+          if (!lim.max_steps && it.same_time > 10000000) {
+            std::string what = "the program";
+            support::Loc l = describe_loop(r.at.prog, what);
+            throw RuntimeError{l, "no progress: " + what + " takes more than 10000000 steps without time passing"};
+          }
+          for (int k = r.n; k-- > 0;) {
+            ++out.stats.transitions;
+            stack.push_back(Item{r.ch[k].c, it.w * weight_from<W>(r.ch[k].p), it.steps + 1, it.same_time + 1});
+          }
+          break;
+      }
+    }
+  } catch (const RuntimeError& e) {
+    out.error = true;
+    out.error_loc = e.loc;
+    out.error_message = e.message;
+  }
+  out.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.stats.peak_rss_kb = peak_rss_kb();
+  return out;
+}
+
+template Outcome<double> project_exact<double>(Stepper&, const std::vector<Start>&, const Limits&);
+template Outcome<Rational> project_exact<Rational>(Stepper&, const std::vector<Start>&, const Limits&);
+template Outcome<double> project_naive<double>(Stepper&, const std::vector<Start>&, const Limits&);
+template Outcome<Rational> project_naive<Rational>(Stepper&, const std::vector<Start>&, const Limits&);
+
+// ------------------------------------------------------------------ traces
+
+std::vector<Trace> most_probable_runs(Stepper& st, const std::vector<Start>& starts, const Limits& lim, size_t k,
+                                      bool exact, std::string& error, support::Loc& error_loc) {
+  struct Path {
+    std::shared_ptr<const Path> prev;
+    TraceStep step;
+  };
+  struct Item {
+    double p;
+    Rational q;
+    Config c;
+    std::shared_ptr<const Path> path;
+    size_t start;
+    uint64_t steps;
+    uint64_t seq;
+  };
+  auto cmp = [](const Item& a, const Item& b) {
+    if (a.p != b.p) return a.p < b.p;
+    return a.seq > b.seq;  // earlier first among equals
+  };
+  std::priority_queue<Item, std::vector<Item>, decltype(cmp)> pq(cmp);
+  uint64_t seq = 0;
+  Rational total = 0;
+  for (auto& s : starts) total += weight_from<Rational>(s.w);
+  for (size_t i = 0; i < starts.size(); ++i) {
+    Rational q = weight_from<Rational>(starts[i].w) / total;
+    pq.push(Item{static_cast<double>(q), q, starts[i].c, nullptr, i, 0, seq++});
+  }
+  std::vector<Trace> out;
+  auto finish = [&](const Item& it, const char* status, State end) {
+    Trace t;
+    t.p = it.p;
+    t.exact = exact ? support::exact_text(it.q) : "";
+    t.status = status;
+    t.start_index = it.start;
+    t.end = end;
+    for (auto p = it.path; p; p = p->prev) t.steps.push_back(p->step);
+    std::reverse(t.steps.begin(), t.steps.end());
+    out.push_back(std::move(t));
+  };
+  uint64_t budget = 5000000;
+  try {
+    while (!pq.empty() && out.size() < k && budget-- > 0) {
+      Item it = pq.top();
+      pq.pop();
+      Resolution r = st.resolve(it.c);
+      switch (r.kind) {
+        case Resolution::Final:
+          finish(it, "final", r.at.s);
+          break;
+        case Resolution::Blocked:
+          finish(it, "blocked", r.at.s);
+          break;
+        case Resolution::Jump: {
+          if (lim.horizon && *lim.horizon < r.time) {
+            finish(it, "cut", r.at.s);
+            break;
+          }
+          T tu = ast::compound("tUpdate", {ast::number(r.time)});
+          auto p = std::make_shared<const Path>(Path{it.path, TraceStep{r.time, tu}});
+          pq.push(Item{it.p, it.q, r.at, p, it.start, it.steps, seq++});
+          break;
+        }
+        case Resolution::Step:
+          if (lim.max_steps && it.steps >= *lim.max_steps) {
+            finish(it, "cut", r.at.s);
+            break;
+          }
+          for (int j = 0; j < r.n; ++j) {
+            auto path = it.path;
+            if (r.ch[j].action)
+              path = std::make_shared<const Path>(Path{it.path, TraceStep{r.at.s->start, r.ch[j].action}});
+            Rational q = it.q * weight_from<Rational>(r.ch[j].p);
+            pq.push(Item{static_cast<double>(q), q, r.ch[j].c, path, it.start, it.steps + 1, seq++});
+          }
+          break;
+      }
+    }
+  } catch (const RuntimeError& e) {
+    error = e.message;
+    error_loc = e.loc;
+  }
+  return out;
+}
+
+}  // namespace pg::projection

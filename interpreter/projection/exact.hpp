@@ -1,0 +1,74 @@
+// Exact projection (the paper's doPr) by enumeration of configurations with
+// merging of equal ones, time point by time point; and the naive trace
+// enumeration (--no-merge) used as the baseline.
+#pragma once
+#include <map>
+#include <string>
+#include <vector>
+
+#include "projection/stepper.hpp"
+#include "support/weight.hpp"
+
+namespace pg::projection {
+
+struct Stats {
+  uint64_t configurations = 0;  // distinct configurations expanded
+  uint64_t transitions = 0;     // STEP branches and clock jumps followed
+  uint64_t merges = 0;          // configurations that joined an existing one
+  uint64_t peak_configurations = 0;
+  double seconds = 0;
+  uint64_t peak_rss_kb = 0;
+};
+
+template <class W>
+struct EndMass {
+  State s = nullptr;
+  const void* aux = nullptr;
+  W w{};
+};
+
+template <class W>
+struct Outcome {
+  W final{}, blocked{}, cut{};
+  std::vector<EndMass<W>> finals;  // final configurations, merged by (state, aux), in order of first arrival
+  std::vector<EndMass<W>> blockeds;
+  Stats stats;
+  bool error = false;
+  support::Loc error_loc;
+  std::string error_message;
+};
+
+struct Start {
+  Num w;
+  Config c;
+};
+
+// Exact projection with merging.
+template <class W>
+Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Limits& lim);
+
+// Naive enumeration of every run (no merging); same results, exponential cost.
+template <class W>
+Outcome<W> project_naive(Stepper& st, const std::vector<Start>& starts, const Limits& lim);
+
+// One run, action by action, for --traces.
+struct TraceStep {
+  Num time;
+  T action;  // ground action, or a tUpdate for a clock jump
+};
+struct Trace {
+  double p = 0;
+  std::string exact;  // exact probability text
+  std::string status;  // final | blocked | cut
+  size_t start_index = 0;  // which initial situation
+  std::vector<TraceStep> steps;
+  State end = nullptr;
+};
+
+// The k most probable runs (best-first search; probabilities only shrink along a run).
+std::vector<Trace> most_probable_runs(Stepper& st, const std::vector<Start>& starts, const Limits& lim, size_t k,
+                                      bool exact, std::string& error, support::Loc& error_loc);
+
+uint64_t peak_rss_kb();
+
+}  // namespace pg::projection

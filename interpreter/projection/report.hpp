@@ -1,0 +1,43 @@
+// Turning a projection outcome into the numbers a user asked for: the three
+// masses and every query (probability or expectation), as doubles and, under
+// --exact, as fractions.
+#pragma once
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "projection/exact.hpp"
+
+namespace pg::projection {
+
+struct QuerySpec {
+  std::string name;
+  T expr = nullptr;
+};
+
+struct QueryResult {
+  std::string name;
+  std::string formula;  // canonical text of the expression
+  bool probability = true;
+  std::optional<double> value;  // nullopt: expectation with no final run
+  std::string exact;            // fraction under --exact
+  std::optional<std::pair<double, double>> interval;  // sampling only
+};
+
+struct Report {
+  std::string program;
+  double final = 0, blocked = 0, cut = 0;
+  std::string final_exact, blocked_exact, cut_exact;
+  std::vector<QueryResult> queries;
+  Stats stats;
+  std::optional<uint64_t> samples;
+  std::optional<uint64_t> seed;
+};
+
+// Evaluates in each final configuration's state (with its belief, if `bel`
+// is given, for bel/btest queries). Throws semantics::RuntimeError.
+template <class W>
+Report make_report(semantics::Engine& e, const Outcome<W>& o, const std::vector<QuerySpec>& qs, bool exact,
+                   const std::function<const semantics::BeliefView*(const void*)>& bel);
+
+}  // namespace pg::projection

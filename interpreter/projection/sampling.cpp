@@ -1,0 +1,233 @@
+#include "projection/sampling.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <mutex>
+#include <thread>
+
+#include "ast/printer.hpp"
+#include "check/checker.hpp"
+#include "projection/closed_loop.hpp"
+
+namespace pg::projection {
+
+using semantics::RuntimeError;
+
+uint64_t clock_seed() {
+  return static_cast<uint64_t>(std::chrono::system_clock::now().time_since_epoch().count()) % 1000000007ull;
+}
+
+uint64_t mix_seed(uint64_t seed, uint64_t i) {
+  uint64_t z = seed + 0x9e3779b97f4a7c15ull * (i + 1);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  return z ^ (z >> 31);
+}
+
+std::pair<double, double> wilson(uint64_t k, uint64_t n) {
+  if (n == 0) return {0, 1};
+  const double z = 1.959963984540054;
+  double p = static_cast<double>(k) / static_cast<double>(n), nn = static_cast<double>(n);
+  double den = 1 + z * z / nn;
+  double centre = (p + z * z / (2 * nn)) / den;
+  double half = z * std::sqrt(p * (1 - p) / nn + z * z / (4 * nn * nn)) / den;
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+namespace {
+
+struct Acc {
+  uint64_t final = 0, blocked = 0, cut = 0;
+  std::vector<uint64_t> hits;      // probability queries
+  std::vector<double> sum, sum2;   // expectation queries
+  std::vector<uint64_t> count;
+  Stats stats;
+};
+
+double uniform(std::mt19937_64& g) { return static_cast<double>(g() >> 11) * (1.0 / 9007199254740992.0); }
+
+void worker(const domain::Domain& d, const std::vector<std::pair<Num, State>>& init, T prog, const Limits& lim,
+            const std::vector<QuerySpec>& qs, const std::vector<bool>& is_prob, const SampleOptions& opt,
+            std::atomic<uint64_t>& next, Acc& acc, std::string& error, support::Loc& eloc, std::mutex& em,
+            std::atomic<uint64_t>& done) {
+  semantics::Engine e(d);
+  belief::Updater<double> u(e);
+  std::unique_ptr<Stepper> st;
+  std::vector<Start> starts;
+  if (opt.closed_loop) {
+    st = std::make_unique<ClosedStepper<double>>(e, u);
+    starts = closed_loop_starts(u, init, prog);
+  } else {
+    st = std::make_unique<PlainStepper>(e);
+    for (auto& [w, s] : init) starts.push_back(Start{w, Config{prog, s, nullptr, 0}});
+  }
+  double total = 0;
+  for (auto& s : starts) total += s.w.to_double();
+  acc.hits.assign(qs.size(), 0);
+  acc.sum.assign(qs.size(), 0);
+  acc.sum2.assign(qs.size(), 0);
+  acc.count.assign(qs.size(), 0);
+  try {
+    for (;;) {
+      uint64_t i = next.fetch_add(1);
+      if (i >= opt.samples) break;
+      std::mt19937_64 g(mix_seed(opt.seed, i));
+      double r = uniform(g) * total;
+      size_t k = 0;
+      while (k + 1 < starts.size() && r >= starts[k].w.to_double()) r -= starts[k++].w.to_double();
+      Config c = starts[k].c;
+      uint64_t steps = 0, same_time = 0;
+      for (;;) {
+        Resolution res = st->resolve(c);
+        ++acc.stats.configurations;
+        if (res.kind == Resolution::Final) {
+          ++acc.final;
+          belief::View<double> view(u, static_cast<belief::Belief<double>>(res.at.aux));
+          e.set_belief(res.at.aux ? &view : nullptr);
+          for (size_t q = 0; q < qs.size(); ++q) {
+            if (is_prob[q]) {
+              if (e.holds(qs[q].expr, res.at.s)) ++acc.hits[q];
+            } else {
+              double v = e.number_value(qs[q].expr, res.at.s).to_double();
+              acc.sum[q] += v;
+              acc.sum2[q] += v * v;
+              ++acc.count[q];
+            }
+          }
+          e.set_belief(nullptr);
+          break;
+        }
+        if (res.kind == Resolution::Blocked) {
+          ++acc.blocked;
+          break;
+        }
+        if (res.kind == Resolution::Jump) {
+          ++acc.stats.transitions;
+          if (lim.horizon && *lim.horizon < res.time) {
+            ++acc.cut;
+            break;
+          }
+          c = res.at;
+          same_time = 0;
+          continue;
+        }
+        if (lim.max_steps && steps >= *lim.max_steps) {
+          ++acc.cut;
+          break;
+        }
+        if (++same_time > 10000000) {
+          std::string what = "the program";
+          support::Loc l = describe_loop(res.at.prog, what);
+          throw RuntimeError{l, "no progress: " + what + " takes more than 10000000 steps without time passing"};
+        }
+        ++steps;
+        ++acc.stats.transitions;
+        int pick = res.n - 1;
+        if (res.n == 2) pick = uniform(g) < res.ch[0].p.to_double() ? 0 : 1;
+        c = res.ch[pick].c;
+      }
+      ++done;
+    }
+  } catch (const RuntimeError& ex) {
+    std::lock_guard<std::mutex> l(em);
+    if (error.empty()) {
+      error = ex.message;
+      eloc = ex.loc;
+    }
+    next = opt.samples;
+  }
+}
+
+}  // namespace
+
+Report project_sampled(const domain::Domain& d, const std::vector<std::pair<Num, State>>& init, T prog,
+                       const Limits& lim, const std::vector<QuerySpec>& qs, const SampleOptions& opt) {
+  auto t0 = std::chrono::steady_clock::now();
+  if (opt.threads > 1) {
+    ast::enable_thread_safety();
+    semantics::enable_thread_safety();
+  }
+  std::vector<bool> is_prob;
+  for (auto& q : qs) is_prob.push_back(check::is_formula(d, q.expr));
+  std::atomic<uint64_t> next{0}, done{0};
+  std::vector<Acc> accs(opt.threads);
+  std::string error;
+  support::Loc eloc;
+  std::mutex em;
+  std::vector<std::thread> ths;
+  for (unsigned t = 1; t < opt.threads; ++t)
+    ths.emplace_back([&, t] { worker(d, init, prog, lim, qs, is_prob, opt, next, accs[t], error, eloc, em, done); });
+  std::atomic<bool> finished{false};
+  std::thread progress;
+  if (opt.progress) {
+    progress = std::thread([&] {
+      auto start = std::chrono::steady_clock::now();
+      bool shown = false;
+      while (!finished) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(200));
+        if (std::chrono::steady_clock::now() - start > std::chrono::seconds(1) && !finished) {
+          std::fprintf(stderr, "\rsampling: %llu / %llu runs", static_cast<unsigned long long>(done.load()),
+                       static_cast<unsigned long long>(opt.samples));
+          shown = true;
+        }
+      }
+      if (shown) std::fprintf(stderr, "\r%60s\r", "");
+    });
+  }
+  worker(d, init, prog, lim, qs, is_prob, opt, next, accs[0], error, eloc, em, done);
+  for (auto& th : ths) th.join();
+  finished = true;
+  if (progress.joinable()) progress.join();
+  if (!error.empty()) throw RuntimeError{eloc, error};
+  Acc all;
+  all.hits.assign(qs.size(), 0);
+  all.sum.assign(qs.size(), 0);
+  all.sum2.assign(qs.size(), 0);
+  all.count.assign(qs.size(), 0);
+  for (auto& a : accs) {
+    all.final += a.final;
+    all.blocked += a.blocked;
+    all.cut += a.cut;
+    all.stats.configurations += a.stats.configurations;
+    all.stats.transitions += a.stats.transitions;
+    for (size_t q = 0; q < qs.size(); ++q) {
+      all.hits[q] += a.hits[q];
+      all.sum[q] += a.sum[q];
+      all.sum2[q] += a.sum2[q];
+      all.count[q] += a.count[q];
+    }
+  }
+  Report r;
+  double n = static_cast<double>(opt.samples);
+  r.final = static_cast<double>(all.final) / n;
+  r.blocked = static_cast<double>(all.blocked) / n;
+  r.cut = static_cast<double>(all.cut) / n;
+  r.samples = opt.samples;
+  r.seed = opt.seed;
+  for (size_t q = 0; q < qs.size(); ++q) {
+    QueryResult qr;
+    qr.name = qs[q].name;
+    qr.formula = ast::show(qs[q].expr);
+    qr.probability = is_prob[q];
+    if (is_prob[q]) {
+      qr.value = static_cast<double>(all.hits[q]) / n;
+      qr.interval = wilson(all.hits[q], opt.samples);
+    } else if (all.count[q] > 0) {
+      double m = all.sum[q] / static_cast<double>(all.count[q]);
+      double cnt = static_cast<double>(all.count[q]);
+      double var = cnt > 1 ? std::max(0.0, (all.sum2[q] - cnt * m * m) / (cnt - 1)) : 0.0;
+      double half = 1.959963984540054 * std::sqrt(var / cnt);
+      qr.value = m;
+      qr.interval = std::make_pair(m - half, m + half);
+    }
+    r.queries.push_back(qr);
+  }
+  r.stats = all.stats;
+  r.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.stats.peak_rss_kb = peak_rss_kb();
+  return r;
+}
+
+}  // namespace pg::projection

@@ -1,0 +1,86 @@
+// The interface between the projection drivers (exact, naive, traces,
+// sampling) and the semantics: a configuration and what happens to it next.
+#pragma once
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include "semantics/engine.hpp"
+
+namespace pg::projection {
+
+using ast::T;
+using semantics::State;
+using support::Num;
+
+// A configuration: remaining program, world state, an opaque extra component
+// (the controller's belief state in closed-loop projection; nullptr otherwise)
+// and the number of STEPs taken (0 unless --max-steps is in force).
+struct Config {
+  T prog = nullptr;
+  State s = nullptr;
+  const void* aux = nullptr;
+  uint32_t steps = 0;
+  bool operator==(const Config& o) const {
+    return prog == o.prog && s == o.s && aux == o.aux && steps == o.steps;
+  }
+};
+
+struct ConfigHash {
+  size_t operator()(const Config& c) const {
+    size_t h = reinterpret_cast<size_t>(c.prog) * 0x9e3779b97f4a7c15ull;
+    h ^= reinterpret_cast<size_t>(c.s) + 0x7f4a7c15 + (h << 6) + (h >> 2);
+    h ^= reinterpret_cast<size_t>(c.aux) + 0x1234567 + (h << 6) + (h >> 2);
+    h ^= c.steps + (h << 6) + (h >> 2);
+    return h;
+  }
+};
+
+struct Child {
+  Num p;
+  Config c;
+  T action = nullptr;  // ground action of the transition (nullptr: a test)
+  bool controller = false;  // closed loop: performed by the controller (else by the world)
+};
+
+// What a configuration does next, after its silent steps.
+struct Resolution {
+  enum Kind { Final, Blocked, Jump, Step } kind = Final;
+  Config at;        // the configuration after silent steps (Jump: already at the new time)
+  Num time;         // Jump: the new time
+  Child ch[2];
+  int n = 0;        // Step: children
+  std::vector<T> printed;  // print(T) terms passed during the silent steps
+};
+
+class Stepper {
+ public:
+  virtual ~Stepper() = default;
+  // Resolves silent steps of c and reports its next move. Throws
+  // semantics::RuntimeError for mistakes in the program.
+  virtual Resolution resolve(const Config& c) = 0;
+  virtual semantics::Engine& engine() = 0;
+};
+
+// The plain projection stepper: turn(δ, s) repeated through silent steps.
+class PlainStepper : public Stepper {
+ public:
+  explicit PlainStepper(semantics::Engine& e) : e_(e) {}
+  Resolution resolve(const Config& c) override;
+  semantics::Engine& engine() override { return e_; }
+
+ private:
+  semantics::Engine& e_;
+};
+
+// Limits shared by every driver.
+struct Limits {
+  std::optional<Num> horizon;
+  std::optional<uint64_t> max_steps;
+  std::optional<uint64_t> max_configs;
+};
+
+// Finds a source location inside a program to name in a "no progress" error.
+support::Loc describe_loop(T prog, std::string& what);
+
+}  // namespace pg::projection

@@ -1,0 +1,108 @@
+// The pGOLOG semantics of LANGUAGE.md section 4: formula evaluation, Final,
+// Poss, action effects, exact wake times and the scheduler's turn(δ, s).
+// One Engine per thread (it keeps caches of expansions).
+#pragma once
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "ast/subst.hpp"
+#include "ast/term.hpp"
+#include "domain/domain.hpp"
+#include "semantics/state.hpp"
+
+namespace pg::semantics {
+
+using ast::Op;
+
+// A mistake in the user's program found while running it (unbound variable,
+// arithmetic on a non-number, probability outside [0,1], no earliest wake
+// time, runaway recursion). Caught by the drivers and reported as a diagnostic.
+struct RuntimeError {
+  support::Loc loc;
+  std::string message;
+};
+
+// Access to a belief state for bel(F) / btest(F, P).
+class BeliefView {
+ public:
+  virtual ~BeliefView() = default;
+  // The normalised weight of the configurations where F holds.
+  virtual Num bel(T formula) const = 0;
+};
+
+enum class TurnKind { Done, Silent, Step, Wait };
+
+struct Branch {
+  Num p;
+  T prog = nullptr;
+  State s = nullptr;
+  T action = nullptr;  // the ground primitive action executed; nullptr for a test
+};
+
+struct Turn {
+  TurnKind kind = TurnKind::Done;
+  T prog = nullptr;  // Silent: the new program
+  Branch br[2];
+  int n = 0;                 // Step: number of branches (1 or 2)
+  std::optional<Num> wake;   // Wait: least wake time; nullopt = never
+  T printed = nullptr;       // Silent: a print(T) dropped as a finished head
+};
+
+class Engine {
+ public:
+  explicit Engine(const domain::Domain& d) : d_(d) {}
+  const domain::Domain& domain() const { return d_; }
+
+  // The belief used by bel/btest (nullptr: bel is an error).
+  void set_belief(const BeliefView* b) { belief_ = b; }
+  const BeliefView* belief() const { return belief_; }
+
+  // Values and formulas in state s.
+  T value(T t, State s);
+  bool holds(T f, State s);
+  Num number_value(T t, State s);
+
+  // Final(δ, s).
+  bool final(T prog, State s);
+  // turn(δ, s) of LANGUAGE.md §4.
+  Turn turn(T prog, State s);
+
+  // Ground form of action term `a` in s (arguments evaluated).
+  T ground_action(T a, State s);
+  bool poss(T ground, State s);
+  // do(a, s) for a ground action.
+  State apply(T ground, State s);
+  bool is_action(T t) const;
+  bool is_reply(T ground) const { return ground && ground->op == Op::Reply; }
+
+  // Earliest time > now at which f holds (f false now); nullopt = never.
+  std::optional<Num> wake(T f, State s);
+
+  // Expansion of a procedure call (cached).
+  T expand_call(T call);
+
+  // Initial state from the `initially` clauses: every combination, weighted.
+  std::vector<std::pair<Num, State>> initial_states();
+
+  [[noreturn]] void fail(T at, const std::string& msg) const;
+
+ private:
+  T value_at(T t, State s, const Num* start);
+  bool holds_at(T f, State s, const Num* start);
+  bool final_rec(T prog, State s, int depth);
+  Turn turn_rec(T prog, State s, int depth);
+  T fluent_key(T t, State s, const Num* start);
+  void collect_thresholds(T f, State s, std::vector<Num>& out);
+  bool linear(T e, State s, Num& a, Num& b);
+  void effects(T eff, State s, std::vector<std::pair<T, T>>& upd);
+
+  const domain::Domain& d_;
+  const BeliefView* belief_ = nullptr;
+  std::unordered_map<T, T> call_cache_;
+  std::unordered_map<T, T> foreach_cache_;
+};
+
+}  // namespace pg::semantics

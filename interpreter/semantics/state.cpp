@@ -1,0 +1,92 @@
+#include "semantics/state.hpp"
+
+#include <algorithm>
+#include <deque>
+#include <mutex>
+#include <unordered_set>
+
+namespace pg::semantics {
+namespace {
+
+size_t mix(size_t h, size_t v) { return h ^ (v + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2)); }
+
+struct Hash {
+  size_t operator()(const StateNode* s) const { return s->hash; }
+};
+struct Eq {
+  bool operator()(const StateNode* a, const StateNode* b) const {
+    return a->hash == b->hash && a->start.identical(b->start) && a->kv == b->kv;
+  }
+};
+
+struct Table {
+  std::mutex m;
+  std::unordered_set<const StateNode*, Hash, Eq> set;
+  std::deque<StateNode> nodes;
+};
+Table& table() {
+  static Table t;
+  return t;
+}
+bool g_lock = false;
+
+State intern(StateNode&& n) {
+  n.hash = n.start.hash();
+  for (auto& [k, v] : n.kv) n.hash = mix(mix(n.hash, k->id), v->id);
+  Table& tb = table();
+  std::unique_lock<std::mutex> lock(tb.m, std::defer_lock);
+  if (g_lock) lock.lock();
+  auto it = tb.set.find(&n);
+  if (it != tb.set.end()) return *it;
+  tb.nodes.push_back(std::move(n));
+  StateNode& stored = tb.nodes.back();
+  stored.id = static_cast<uint32_t>(tb.nodes.size());
+  tb.set.insert(&stored);
+  return &stored;
+}
+
+bool key_less(const std::pair<T, T>& a, const std::pair<T, T>& b) { return a.first->id < b.first->id; }
+
+}  // namespace
+
+State make_state(const domain::Domain& d, Num start, std::vector<std::pair<T, T>> kv) {
+  std::stable_sort(kv.begin(), kv.end(), key_less);
+  // Keep the last of equal keys, drop defaults.
+  StateNode n;
+  n.start = start;
+  for (size_t i = 0; i < kv.size(); ++i) {
+    if (i + 1 < kv.size() && kv[i + 1].first == kv[i].first) continue;
+    T def = d.default_value(kv[i].first);
+    if (kv[i].second == def) continue;
+    if (def->is_num() && kv[i].second->is_num() && def->num == kv[i].second->num) continue;
+    n.kv.push_back(kv[i]);
+  }
+  return intern(std::move(n));
+}
+
+T value_of(const domain::Domain& d, State s, T key) {
+  auto it = std::lower_bound(s->kv.begin(), s->kv.end(), std::pair<T, T>{key, nullptr}, key_less);
+  if (it != s->kv.end() && it->first == key) return it->second;
+  return d.default_value(key);
+}
+
+State with_start(State s, Num t) {
+  if (s->start.identical(t)) return s;
+  StateNode n;
+  n.start = t;
+  n.kv = s->kv;
+  return intern(std::move(n));
+}
+
+State with_updates(const domain::Domain& d, State s, const std::vector<std::pair<T, T>>& updates) {
+  if (updates.empty()) return s;
+  std::vector<std::pair<T, T>> kv = s->kv;
+  // updates override existing entries: append and let make_state keep the last
+  for (auto& u : updates) kv.push_back(u);
+  return make_state(d, s->start, std::move(kv));
+}
+
+size_t interned_states() { return table().nodes.size(); }
+void enable_thread_safety() { g_lock = true; }
+
+}  // namespace pg::semantics

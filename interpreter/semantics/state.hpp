@@ -1,0 +1,36 @@
+// World states: the value of every fluent plus the time `start`, interned so
+// that equal states are the same pointer. Only non-default values are stored.
+#pragma once
+#include <utility>
+#include <vector>
+
+#include "ast/term.hpp"
+#include "domain/domain.hpp"
+
+namespace pg::semantics {
+
+using ast::T;
+using support::Num;
+
+struct StateNode {
+  Num start;
+  std::vector<std::pair<T, T>> kv;  // (fluent key, value), sorted by key id, no defaults
+  size_t hash = 0;
+  uint32_t id = 0;
+};
+using State = const StateNode*;
+
+// Interns a state; `kv` need not be sorted; entries whose value is the
+// fluent's default are dropped.
+State make_state(const domain::Domain& d, Num start, std::vector<std::pair<T, T>> kv);
+// The value of fluent key `key` in `s`.
+T value_of(const domain::Domain& d, State s, T key);
+// `s` with start = t.
+State with_start(State s, Num t);
+// `s` with the given assignments applied simultaneously (later ones win).
+State with_updates(const domain::Domain& d, State s, const std::vector<std::pair<T, T>>& updates);
+size_t interned_states();
+// Enables locking of the state table (before using states from several threads).
+void enable_thread_safety();
+
+}  // namespace pg::semantics
