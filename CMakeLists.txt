@@ -40,14 +40,19 @@ add_custom_command(
   DEPENDS ${PGOLOG_STDLIB} ${CMAKE_SOURCE_DIR}/scripts/embed_stdlib.cmake
   COMMENT "Embedding stdlib/*.pg")
 
+# Support: sources, diagnostics, numbers (below everything else).
+file(GLOB PGOLOG_SUPPORT_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/interpreter/support/*.cpp)
+add_library(pgolog_support STATIC ${PGOLOG_SUPPORT_SRC})
+target_include_directories(pgolog_support PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/interpreter)
+target_link_libraries(pgolog_support PUBLIC Boost::boost)
+
 # Grammar: X3 rules split across translation units (grammar/*.cpp).
 file(GLOB PGOLOG_GRAMMAR_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/grammar/*.cpp)
 add_library(pgolog_grammar STATIC ${PGOLOG_GRAMMAR_SRC})
-target_include_directories(pgolog_grammar PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/interpreter)
-target_link_libraries(pgolog_grammar PUBLIC Boost::boost)
+target_link_libraries(pgolog_grammar PUBLIC pgolog_support)
 
 file(GLOB_RECURSE PGOLOG_CORE_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/interpreter/*.cpp)
-list(FILTER PGOLOG_CORE_SRC EXCLUDE REGEX "interpreter/cli/")
+list(FILTER PGOLOG_CORE_SRC EXCLUDE REGEX "interpreter/(cli|support)/")
 add_library(pgolog_core STATIC ${PGOLOG_CORE_SRC} ${PRELUDE_CPP})
 target_include_directories(pgolog_core PUBLIC ${CMAKE_SOURCE_DIR}/interpreter ${CMAKE_SOURCE_DIR})
 target_link_libraries(pgolog_core PUBLIC pgolog_grammar Boost::boost nlohmann_json::nlohmann_json fmt::fmt Threads::Threads)
