@@ -1,6 +1,211 @@
+#include <fmt/format.h>
+
+#include <nlohmann/json.hpp>
+
+#include "ast/printer.hpp"
 #include "cli/common.hpp"
+#include "cli/run_output.hpp"
+#include "grammar/parser.hpp"
+#include "online/run.hpp"
+#include "projection/initial.hpp"
+#include "projection/sampling.hpp"
+#include "support/format.hpp"
 
 namespace pg::cli {
-int cmd_run(const std::vector<std::string>&) { return usage_error("run", "not built yet"); }
-int cmd_repl(const std::vector<std::string>&) { return usage_error("repl", "not built yet"); }
+
+namespace {
+
+// Splits "a=1,b=f(x,y)" at top-level commas.
+std::vector<std::string> split_top(const std::string& s) {
+  std::vector<std::string> out;
+  int depth = 0;
+  std::string cur;
+  for (char c : s) {
+    if (c == '(' || c == '[') ++depth;
+    if (c == ')' || c == ']') --depth;
+    if (c == ',' && depth == 0) {
+      out.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  if (!cur.empty()) out.push_back(cur);
+  return out;
+}
+
+template <class W>
+int do_run(semantics::Engine& e, const std::vector<std::pair<support::Num, semantics::State>>& init, ast::T prog,
+           const online::RunOptions& ro, const std::vector<std::pair<ast::T, ast::T>>& truth, bool json,
+           const std::string& file, const std::string& main) {
+  const domain::Domain& d = e.domain();
+  belief::Updater<W> u(e);
+  auto b0 = u.initial(init);
+  RunPrinter pr(d, json, !ro.watch.empty());
+  if (ro.env_command.empty()) {
+    // The true initial situation: drawn from the prior, or the one --truth fixes.
+    std::mt19937_64 g(projection::mix_seed(ro.seed, 1));
+    size_t pick = 0;
+    semantics::State s0 = nullptr;
+    if (truth.empty()) {
+      pick = online::draw_entry(b0, g);
+      s0 = b0->entries[pick].s;
+    } else {
+      std::vector<std::pair<double, semantics::State>> ok;
+      for (auto& en : b0->entries) {
+        bool all = true;
+        for (auto& [k, v] : truth) {
+          ast::T cur = semantics::value_of(d, en.s, k);
+          if (!(cur == v || (cur->is_num() && v->is_num() && cur->num == v->num))) all = false;
+        }
+        if (all) ok.push_back({support::to_double(en.w), en.s});
+      }
+      if (ok.empty()) {
+        std::vector<std::pair<ast::T, ast::T>> upd(truth.begin(), truth.end());
+        s0 = semantics::with_updates(d, b0->entries[0].s, upd);
+        std::cerr << "pgolog run: warning: the --truth situation has probability 0 under the initial belief\n";
+      } else {
+        double total = 0;
+        for (auto& x : ok) total += x.first;
+        double r = std::uniform_real_distribution<double>(0, total)(g);
+        s0 = ok.back().second;
+        for (auto& x : ok) {
+          if (r < x.first) {
+            s0 = x.second;
+            break;
+          }
+          r -= x.first;
+        }
+      }
+    }
+    pr.start(main, file, "sim", ro.seed, s0);
+    auto res = online::run_sim<W>(e, u, b0, s0, ast::atom(ast::names().kernel), prog, ro,
+                                  [&](const online::Event& ev) { pr.event(ev); });
+    if (res.status == "error") {
+      support::Diagnostics ds;
+      ds.error(res.loc, res.message);
+      print_diags(ds);
+      return kFail;
+    }
+    return kOk;
+  }
+  pr.start(main, file, "env", ro.seed, nullptr);
+  auto res = online::run_env<W>(e, u, b0, init.front().second, prog, ro, [&](const online::Event& ev) { pr.event(ev); });
+  if (res.status == "error") {
+    support::Diagnostics ds;
+    ds.error(res.loc, res.message);
+    print_diags(ds);
+    return kFail;
+  }
+  return kOk;
+}
+
+}  // namespace
+
+int cmd_run(const std::vector<std::string>& args) {
+  po::options_description opts("Options");
+  opts.add_options()("help,h", "show this help")
+      ("main", po::value<std::string>()->default_value("main"), "entry procedure")
+      ("world", po::value<std::string>()->default_value("sim"), "the real world: sim (a simulated world running the process models)")
+      ("env", po::value<std::string>(), "the real world is an external process speaking JSON Lines on stdin/stdout")
+      ("truth", po::value<std::string>(), "fix the true initial situation, e.g. 'fl=true,pa=false' (default: drawn from the prior)")
+      ("seed", po::value<uint64_t>(), "random seed of the simulated world (default: from the clock; always printed)")
+      ("clock", po::value<std::string>()->default_value("events"), "events: time jumps to the next event")
+      ("tick", po::value<std::string>(), "tUpdate every DT seconds, as in the paper")
+      ("realtime", "follow the wall clock")
+      ("horizon", po::value<std::string>(), "end the run with status cut once time would pass T")
+      ("max-steps", po::value<uint64_t>(), "end the run with status cut after N transitions")
+      ("watch", po::value<std::vector<std::string>>(), "print bel(FORMULA) after every event; repeatable")
+      ("exact", "exact rational belief weights (fractions in the trace)")
+      ("format", po::value<std::string>()->default_value("text"), "output format: text (a human trace) or json (JSON Lines)")
+      ("file", po::value<std::string>(), "input file");
+  po::positional_options_description pos;
+  pos.add("file", 1);
+  po::variables_map vm;
+  int rc = parse_options("run", "FILE [options]\n\nOnline execution of the main program as a belief-based GOLOG_rp program.", opts, pos, args, vm);
+  if (rc >= 0) return rc;
+  if (!vm.count("file")) return usage_error("run", "no input file");
+  std::string format = vm["format"].as<std::string>();
+  if (format != "text" && format != "json") return usage_error("run", "--format must be text or json");
+  if (vm["world"].as<std::string>() != "sim") return usage_error("run", "--world must be sim (use --env COMMAND for an external world)");
+  online::RunOptions ro;
+  std::string clock = vm["clock"].as<std::string>();
+  if (clock != "events") return usage_error("run", "--clock must be events (or use --tick DT / --realtime)");
+  if (vm.count("tick") && vm.count("realtime")) return usage_error("run", "--tick and --realtime exclude each other");
+  if (vm.count("tick")) {
+    auto dt = support::Num::parse(vm["tick"].as<std::string>());
+    if (!dt || dt->sign() <= 0) return usage_error("run", "--tick needs a positive number of seconds");
+    ro.clock = online::Clock::Tick;
+    ro.tick = *dt;
+  }
+  if (vm.count("realtime")) ro.clock = online::Clock::Realtime;
+  if (vm.count("horizon")) {
+    auto h = support::Num::parse(vm["horizon"].as<std::string>());
+    if (!h) return usage_error("run", "--horizon needs a non-negative number");
+    ro.horizon = *h;
+  }
+  if (vm.count("max-steps")) ro.max_steps = vm["max-steps"].as<uint64_t>();
+  if (vm.count("env")) ro.env_command = vm["env"].as<std::string>();
+  if (vm.count("env") && vm.count("truth")) return usage_error("run", "--truth is for the simulated world, not --env");
+  ro.seed = vm.count("seed") ? vm["seed"].as<uint64_t>() : projection::clock_seed();
+  std::string file = vm["file"].as<std::string>();
+  std::string main = vm["main"].as<std::string>();
+
+  domain::Domain d;
+  support::Diagnostics diags;
+  if (!load_domain({file}, d, diags)) {
+    print_diags(diags);
+    return kFail;
+  }
+  check::CheckOptions co;
+  co.main = main;
+  co.require_main = true;
+  co.rp = check::CheckOptions::Rp::On;
+  check::check_domain(d, diags, co);
+  if (vm.count("watch"))
+    for (auto& w : vm["watch"].as<std::vector<std::string>>()) {
+      ast::T t;
+      if (parse_cli_term("watch", w, d, t, diags)) ro.watch.push_back({w, t});
+    }
+  std::vector<std::pair<ast::T, ast::T>> truth;
+  semantics::Engine e(d);
+  if (vm.count("truth") && !diags.has_errors()) {
+    semantics::State s0 = semantics::make_state(d, support::Num(0), {});
+    for (auto& part : split_top(vm["truth"].as<std::string>())) {
+      ast::T t;
+      if (!parse_cli_term("truth", part, d, t, diags)) continue;
+      if (t->op != ast::Op::Eq || !(t->arg(0)->is_atom() || t->arg(0)->is_compound()) ||
+          !d.fluent(t->arg(0)->name, t->arg(0)->arity)) {
+        diags.error(ast::loc_of(t), "--truth expects fluent=value pairs separated by commas, e.g. 'fl=true,pa=false'");
+        continue;
+      }
+      try {
+        ast::T key = t->arg(0)->is_atom() ? t->arg(0) : ast::compound(t->arg(0)->name, [&] {
+          std::vector<ast::T> a;
+          for (ast::T x : t->arg(0)->args()) a.push_back(e.value(x, s0));
+          return a;
+        }());
+        truth.push_back({key, e.value(t->arg(1), s0)});
+      } catch (const semantics::RuntimeError& err) {
+        diags.error(err.loc, err.message);
+      }
+    }
+  }
+  if (diags.has_errors()) {
+    print_diags(diags);
+    return kFail;
+  }
+  print_diags(diags);
+  try {
+    auto init = projection::initial_situations(e);
+    ast::T prog = ast::atom(main);
+    if (vm.count("exact"))
+      return do_run<support::Rational>(e, init, prog, ro, truth, format == "json", file, main);
+    return do_run<double>(e, init, prog, ro, truth, format == "json", file, main);
+  } catch (const semantics::RuntimeError& err) {
+    print_runtime_error(err);
+    return kFail;
+  }
+}
+
 }  // namespace pg::cli

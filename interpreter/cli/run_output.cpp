@@ -1,0 +1,106 @@
+#include "cli/run_output.hpp"
+
+#include <fmt/format.h>
+
+#include <nlohmann/json.hpp>
+
+#include "ast/printer.hpp"
+#include "support/format.hpp"
+
+namespace pg::cli {
+
+namespace {
+
+nlohmann::ordered_json value_json(ast::T t) {
+  if (t->is_num()) {
+    if (t->num.exact() && t->num.is_integer()) return t->num.num();
+    return support::json_round(t->num.to_double());
+  }
+  if (t->op == ast::Op::True) return true;
+  if (t->op == ast::Op::False) return false;
+  if (t->op == ast::Op::Nil) return nullptr;
+  if (t->is_atom()) return ast::sym_name(t->name);
+  return ast::show(t);
+}
+
+nlohmann::ordered_json truth_json(const domain::Domain& d, semantics::State s) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  for (auto& [k, v] : online::visible_fluents(d, s)) j[k] = value_json(v);
+  return j;
+}
+
+std::string truth_text(const domain::Domain& d, semantics::State s) {
+  std::string out;
+  for (auto& [k, v] : online::visible_fluents(d, s)) out += (out.empty() ? "" : " ") + k + "=" + ast::show(v);
+  return out;
+}
+
+nlohmann::ordered_json time_json(const support::Num& t) {
+  if (t.exact() && t.is_integer()) return t.num();
+  return support::json_round(t.to_double());
+}
+
+}  // namespace
+
+void RunPrinter::start(const std::string& main, const std::string& file, const std::string& world, uint64_t seed,
+                       semantics::State truth) {
+  if (json_) {
+    nlohmann::ordered_json j;
+    j["t"] = truth ? time_json(truth->start) : nlohmann::ordered_json(0);
+    j["event"] = "start";
+    j["program"] = main;
+    j["world"] = world;
+    j["seed"] = seed;
+    if (truth) j["truth"] = truth_json(d_, truth);
+    out_ << j.dump() << "\n";
+  } else {
+    out_ << fmt::format("run of '{}' in {} (world {}, seed {})\n", main, file, world, seed);
+    if (truth) out_ << "truth at t=" << truth->start.to_string() << ": " << truth_text(d_, truth) << "\n";
+  }
+  out_.flush();
+}
+
+void RunPrinter::event(const online::Event& ev) {
+  if (json_) {
+    nlohmann::ordered_json j;
+    j["t"] = time_json(ev.t);
+    if (ev.source == "end") {
+      j["event"] = "end";
+      j["status"] = ev.status;
+      if (!ev.message.empty()) j["message"] = ev.message;
+      if (ev.truth) j["truth"] = truth_json(d_, ev.truth);
+    } else if (ev.source == "print") {
+      j["event"] = "print";
+      j["text"] = ev.action->kind == ast::Kind::String ? ast::sym_name(ev.action->name) : ast::show(ev.action);
+    } else {
+      j["source"] = ev.source;
+      j["action"] = ast::show(ev.action);
+      if (watch_) {
+        nlohmann::ordered_json b = nlohmann::ordered_json::object();
+        for (auto& [k, v] : ev.bel) b[k] = support::json_round(v);
+        j["bel"] = b;
+      }
+    }
+    out_ << j.dump() << "\n";
+  } else {
+    std::string t = "t=" + ev.t.to_string();
+    if (ev.source == "end") {
+      out_ << fmt::format("end at {}: {}{}\n", t, ev.status, ev.message.empty() ? "" : " (" + ev.message + ")");
+      if (ev.truth) out_ << "truth: " << truth_text(d_, ev.truth) << "\n";
+    } else if (ev.source == "print") {
+      out_ << fmt::format("{:<8} print       {}\n", t,
+                          ev.action->kind == ast::Kind::String ? ast::sym_name(ev.action->name) : ast::show(ev.action));
+    } else {
+      std::string bel;
+      for (size_t i = 0; i < ev.bel.size(); ++i) {
+        bel += fmt::format("  bel({})={}", ev.bel[i].first, support::fmt_num(ev.bel[i].second));
+        if (ev.bel_exact[i].second != support::fmt_num(ev.bel[i].second) && ev.bel_exact[i].second.find('/') != std::string::npos)
+          bel += " (" + ev.bel_exact[i].second + ")";
+      }
+      out_ << fmt::format("{:<8} {:<11} {:<26}{}\n", t, ev.source, ast::show(ev.action), bel);
+    }
+  }
+  out_.flush();
+}
+
+}  // namespace pg::cli
