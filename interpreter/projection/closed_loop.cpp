@@ -132,6 +132,35 @@ Report project_closed_loop(semantics::Engine& e, const std::vector<std::pair<Num
   return make_report<W>(e, o, qs, exact, bel);
 }
 
+template <class W>
+Report project_from_belief(semantics::Engine& e, belief::Updater<W>& u, belief::Belief<W> b, T prog, bool closed,
+                           const Limits& lim, const std::vector<QuerySpec>& qs, bool exact) {
+  std::vector<Start> starts;
+  for (auto& en : b->entries)
+    starts.push_back(Start{support::to_num(en.w), Config{ast::compound("withPol", {en.ll, prog}), en.s, closed ? b : nullptr, 0}});
+  std::vector<std::unique_ptr<belief::View<W>>> views;
+  auto bel = [&](const void* aux) -> const semantics::BeliefView* {
+    if (!aux) return nullptr;
+    views.push_back(std::make_unique<belief::View<W>>(u, static_cast<belief::Belief<W>>(aux)));
+    return views.back().get();
+  };
+  if (closed) {
+    ClosedStepper<W> st(e, u);
+    Outcome<W> o = project_exact<W>(st, starts, lim);
+    if (o.error) throw RuntimeError{o.error_loc, o.error_message};
+    return make_report<W>(e, o, qs, exact, bel);
+  }
+  PlainStepper st(e);
+  Outcome<W> o = project_exact<W>(st, starts, lim);
+  if (o.error) throw RuntimeError{o.error_loc, o.error_message};
+  return make_report<W>(e, o, qs, exact, bel);
+}
+
+template Report project_from_belief<double>(semantics::Engine&, belief::Updater<double>&, belief::Belief<double>, T,
+                                            bool, const Limits&, const std::vector<QuerySpec>&, bool);
+template Report project_from_belief<Rational>(semantics::Engine&, belief::Updater<Rational>&, belief::Belief<Rational>,
+                                              T, bool, const Limits&, const std::vector<QuerySpec>&, bool);
+
 template class ClosedStepper<double>;
 template class ClosedStepper<Rational>;
 template std::vector<Start> closed_loop_starts<double>(belief::Updater<double>&, const std::vector<std::pair<Num, State>>&, T);

@@ -36,3 +36,15 @@ Report project_closed_loop(semantics::Engine& e, const std::vector<std::pair<Num
                            const Limits& lim, const std::vector<QuerySpec>& qs, bool naive, bool exact);
 
 }  // namespace pg::projection
+
+namespace pg::projection {
+
+// Projection of program P from a belief state (the REPL's project(P)): from
+// each configuration (s, ll) of the belief, P runs against the process
+// models ll as withPol(ll, P); if P uses bel/btest, closed loop with the
+// controller's belief starting at b.
+template <class W>
+Report project_from_belief(semantics::Engine& e, belief::Updater<W>& u, belief::Belief<W> b, T prog,
+                           bool closed, const Limits& lim, const std::vector<QuerySpec>& qs, bool exact);
+
+}  // namespace pg::projection

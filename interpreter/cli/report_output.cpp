@@ -1,0 +1,99 @@
+#include "cli/report_output.hpp"
+
+#include <fmt/format.h>
+
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "support/format.hpp"
+
+namespace pg::cli {
+
+using projection::Report;
+
+namespace {
+
+nlohmann::ordered_json stats_json(const projection::Stats& s, bool full) {
+  nlohmann::ordered_json j;
+  j["configurations"] = s.configurations;
+  j["transitions"] = s.transitions;
+  if (full) {
+    j["merges"] = s.merges;
+    j["peak_configurations"] = s.peak_configurations;
+    j["peak_memory_kb"] = s.peak_rss_kb;
+  }
+  j["seconds"] = s.seconds;
+  return j;
+}
+
+}  // namespace
+
+void print_json(const Report& r, bool exact, bool full_stats) {
+  nlohmann::ordered_json j;
+  j["program"] = r.program;
+  j["final"] = support::json_round(r.final);
+  j["blocked"] = support::json_round(r.blocked);
+  j["cut"] = support::json_round(r.cut);
+  if (exact) {
+    j["final_exact"] = r.final_exact;
+    j["blocked_exact"] = r.blocked_exact;
+    j["cut_exact"] = r.cut_exact;
+  }
+  if (r.samples) j["samples"] = *r.samples;
+  if (r.seed) j["seed"] = *r.seed;
+  nlohmann::ordered_json qs = nlohmann::ordered_json::array();
+  for (auto& q : r.queries) {
+    nlohmann::ordered_json x;
+    x["name"] = q.name;
+    x["formula"] = q.formula;
+    x["kind"] = q.probability ? "probability" : "expectation";
+    if (q.value)
+      x["value"] = support::json_round(*q.value);
+    else
+      x["value"] = nullptr;
+    if (exact) x["exact"] = q.value ? nlohmann::ordered_json(q.exact) : nlohmann::ordered_json(nullptr);
+    if (q.interval)
+      x["interval"] = {support::json_round(q.interval->first), support::json_round(q.interval->second)};
+    qs.push_back(x);
+  }
+  j["queries"] = qs;
+  j["stats"] = stats_json(r.stats, full_stats);
+  std::cout << j.dump() << "\n";
+}
+
+static std::string with_exact(double v, const std::string& ex, bool exact) {
+  std::string s = support::fmt_num(v);
+  if (exact && !ex.empty() && ex != s) s += "  (" + ex + ")";
+  return s;
+}
+
+void print_text(const Report& r, const std::string& file, size_t nstarts, bool exact, bool stats) {
+  std::cout << fmt::format("projection of '{}' in {} from {} initial situation{}{}\n", r.program, file, nstarts,
+                           nstarts == 1 ? "" : "s",
+                           r.samples ? fmt::format(" ({} samples, seed {})", *r.samples, *r.seed) : "");
+  std::cout << fmt::format("  final    {}\n", with_exact(r.final, r.final_exact, exact));
+  std::cout << fmt::format("  blocked  {}\n", with_exact(r.blocked, r.blocked_exact, exact));
+  std::cout << fmt::format("  cut      {}\n", with_exact(r.cut, r.cut_exact, exact));
+  if (!r.queries.empty()) {
+    size_t w = 4, wf = 7;
+    for (auto& q : r.queries) w = std::max(w, q.name.size()), wf = std::max(wf, q.formula.size());
+    std::cout << "queries\n";
+    for (auto& q : r.queries) {
+      std::string v = q.value ? with_exact(*q.value, q.exact, exact) : "none (no final run)";
+      if (q.interval)
+        v += fmt::format("  95% [{}, {}]", support::fmt_num(q.interval->first), support::fmt_num(q.interval->second));
+      std::cout << fmt::format("  {:<{}}  {:<{}}  {:<11}  {}\n", q.name, w, q.formula, wf,
+                               q.probability ? "probability" : "expectation", v);
+    }
+  }
+  if (stats) {
+    auto& s = r.stats;
+    std::cout << fmt::format(
+        "stats\n  configurations       {}\n  transitions          {}\n  merges               {}\n"
+        "  peak configurations  {}\n  peak memory          {} KiB\n  seconds              {:.6f}\n",
+        s.configurations, s.transitions, s.merges, s.peak_configurations, s.peak_rss_kb, s.seconds);
+  }
+}
+
+
+}  // namespace pg::cli
