@@ -267,7 +267,7 @@ struct Ops {
     T f;
     if (!lower(s, arg, diags, f)) return false;
     if (!check::is_formula(d, f)) {
-      s.error(arg.loc, "bel(F) needs a formula, but '" + ast::show(f) + "' is a value (a numeric expression)");
+      s.error(arg.loc, "bel(F) needs a formula, but '" + ast::show(f) + "' is a value, not a formula");
       return false;
     }
     W v = upd(s).bel(cur(s), f);
@@ -610,6 +610,20 @@ std::shared_ptr<Model> Session::build(const std::vector<Source>& srcs, size_t fi
   for (auto& dg : diags.all())
     if ((errors && dg.severity != support::Severity::Warning) || first_new == 0 || new_ids.count(dg.loc.file))
       shown.add(dg.severity, dg.loc, dg.message);
+  if (errors && first_new > 0 && first_new < srcs.size()) {
+    bool in_new = false;
+    for (auto& dg : diags.all())
+      if (dg.severity == support::Severity::Error && new_ids.count(dg.loc.file)) in_new = true;
+    if (!in_new) {
+      // The new clauses are fine by themselves but break what was loaded before.
+      const support::SourceFile& f = support::sources().get(srcs[first_new].id);
+      size_t off = f.text.find_first_not_of(" \t\r\n");
+      support::Diagnostics lead;
+      lead.error(f.loc_of(off == std::string::npos ? 0 : off),
+                 "with this input the domain has errors (below); it is left unchanged");
+      print_diags(lead);
+    }
+  }
   print_diags(shown);
   if (errors) return nullptr;
   m->e = std::make_unique<semantics::Engine>(*m->d);

@@ -67,6 +67,13 @@ LineReader::Impl* impl_of(EditLine* el) {
 
 char* prompt_fn(EditLine* el) { return const_cast<char*>(impl_of(el)->prompt.c_str()); }
 
+// Ctrl-C while editing (the terminal's ISIG is off in edit mode, so it
+// arrives as a key): end the line and mark the input as cancelled.
+unsigned char cancel_fn(EditLine*, int) {
+  g_interrupted = 1;
+  return CC_NEWLINE;
+}
+
 bool word_char(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
 
 // Tab: completes the name before the cursor to the longest common prefix of
@@ -135,6 +142,9 @@ LineReader::LineReader(bool interactive, const std::string& history_path) : impl
   }
   el_set(im->el, EL_ADDFN, "pgolog-complete", "complete a procedure, fluent or action name", complete_fn);
   el_set(im->el, EL_BIND, "^I", "pgolog-complete", nullptr);
+  el_set(im->el, EL_SETTY, "-d", "-isig", nullptr);
+  el_set(im->el, EL_ADDFN, "pgolog-cancel", "cancel the current input", cancel_fn);
+  el_set(im->el, EL_BIND, "^C", "pgolog-cancel", nullptr);
   el_source(im->el, nullptr);  // ~/.editrc, if any
 #endif
 }
