@@ -1,0 +1,271 @@
+// Unit tests of projection/: exact projection with merging vs naive
+// enumeration, exact expectations, limits, and the Wilson interval.
+#include <catch2/catch.hpp>
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "../support/test_helpers.hpp"
+#include "projection/exact.hpp"
+#include "projection/report.hpp"
+#include "projection/sampling.hpp"
+#include "projection/stepper.hpp"
+#include "support/weight.hpp"
+
+using namespace pg;
+using pg::projection::Limits;
+using pg::projection::Outcome;
+using pg::projection::PlainStepper;
+using pg::projection::Start;
+using pg::support::Num;
+using pg::support::Rational;
+using pgtest::term;
+using pgtest::World;
+using pg::ast::T;
+using pg::semantics::State;
+
+namespace {
+
+std::vector<Start> starts_for(World& w, T prog) {
+  std::vector<Start> st;
+  for (auto& [wt, s] : w.eng().initial_states()) st.push_back(Start{wt, projection::Config{prog, s, nullptr, 0}});
+  return st;
+}
+
+// Final mass by the value of the number fluent `h` in the final state.
+template <class W>
+std::map<std::string, W> finals_by(World& w, const Outcome<W>& o, const char* expr) {
+  std::map<std::string, W> m;
+  for (auto& f : o.finals) m[w.eng().value(term(expr), f.s)->num.to_string()] += f.w;
+  return m;
+}
+
+const char* kCoins = R"pg(
+fluent(h, number).
+fluent(c).
+action(up, [h := h + 1]).
+action(down).
+proc(coins, [prob(0.3, up, down), prob(0.5, up, down), prob(0.2, up, down)]).
+proc(coinsBlock, [prob(0.3, up, down), prob(0.5, up, down), prob(0.2, up, down),
+                  if(h >= 2, ?(c))]).
+proc(coinsTimed, [prob(0.3, up, down), waitTime(1), prob(0.5, up, down), waitTime(1),
+                  prob(0.2, up, down)]).
+proc(walk(N), while(start < N, [prob(0.5, up, down), waitTime(1)])).
+proc(late, prob(0.5, waitTime(10), nil)).
+initially(c, [0.5 : true, 0.5 : false]).
+)pg";
+
+// The random walk alone (one initial situation).
+const char* kWalk = R"pg(
+fluent(h, number).
+action(up, [h := h + 1]).
+action(down).
+proc(walk(N), while(start < N, [prob(0.5, up, down), waitTime(1)])).
+)pg";
+
+}  // namespace
+
+TEST_CASE("projection: exact and naive agree on three coins", "[projection]") {
+  World w(kCoins);
+  INFO(w.errors());
+  REQUIRE(w.ok());
+  for (const char* name : {"coins", "coinsTimed"}) {
+    INFO(name);
+    PlainStepper st(w.eng());
+    auto starts = starts_for(w, term(name));
+    Limits lim;
+    auto ex = projection::project_exact<Rational>(st, starts, lim);
+    auto nv = projection::project_naive<Rational>(st, starts, lim);
+    REQUIRE_FALSE(ex.error);
+    REQUIRE_FALSE(nv.error);
+    CHECK(ex.final == Rational(1));
+    CHECK(nv.final == Rational(1));
+    CHECK(ex.blocked == Rational(0));
+    CHECK(ex.cut == Rational(0));
+    // P(h = 0) = .7*.5*.8 = .28; P(h = 3) = .3*.5*.2 = .03;
+    // P(h = 1) = .3*.5*.8 + .7*.5*.8 + .7*.5*.2 = .12 + .28 + .07 = .47;
+    // P(h = 2) = .3*.5*.8 + .3*.5*.2 + .7*.5*.2 = .12 + .03 + .07 = .22.
+    auto me = finals_by(w, ex, "h");
+    auto mn = finals_by(w, nv, "h");
+    CHECK(me == mn);
+    CHECK(me["0"] == Rational(28, 100));
+    CHECK(me["1"] == Rational(47, 100));
+    CHECK(me["2"] == Rational(22, 100));
+    CHECK(me["3"] == Rational(3, 100));
+    // Each final configuration (state) appears once in both, with equal mass.
+    std::map<const void*, Rational> fe, fn;
+    for (auto& f : ex.finals) fe[f.s] += f.w;
+    for (auto& f : nv.finals) fn[f.s] += f.w;
+    CHECK(fe == fn);
+    CHECK(ex.finals.size() == fe.size());  // merged by state
+    // 2 values of c x 4 values of h (times are equal within each program).
+    CHECK(fe.size() == 8);
+    // Naive enumeration expands every run; exact merges.
+    CHECK(nv.stats.configurations > ex.stats.configurations);
+  }
+}
+
+TEST_CASE("projection: exact and naive agree on blocked mass", "[projection]") {
+  World w(kCoins);
+  REQUIRE(w.ok());
+  PlainStepper st(w.eng());
+  auto starts = starts_for(w, term("coinsBlock"));
+  Limits lim;
+  auto ex = projection::project_exact<Rational>(st, starts, lim);
+  auto nv = projection::project_naive<Rational>(st, starts, lim);
+  REQUIRE_FALSE(ex.error);
+  REQUIRE_FALSE(nv.error);
+  // Blocked: h >= 2 (0.22 + 0.03 = 0.25) and neg(c) (0.5): 0.125. Final: 0.875.
+  CHECK(ex.blocked == Rational(1, 8));
+  CHECK(ex.final == Rational(7, 8));
+  CHECK(nv.blocked == ex.blocked);
+  CHECK(nv.final == ex.final);
+  CHECK(ex.blockeds.size() == 2);  // h = 2 and h = 3, both with neg(c)
+}
+
+TEST_CASE("projection: random walk E[h] = N/2 and P(h = N) = 1/2^N exactly", "[projection]") {
+  World w(kWalk);
+  REQUIRE(w.ok());
+  const int N = 10;
+  PlainStepper st(w.eng());
+  auto starts = starts_for(w, term("walk(10)"));
+  Limits lim;
+  auto o = projection::project_exact<Rational>(st, starts, lim);
+  INFO(o.error_message);
+  REQUIRE_FALSE(o.error);
+  CHECK(o.final == Rational(1));
+  // Directly from the finals: binomial(10, 1/2).
+  Rational eh(0), ptop(0);
+  for (auto& f : o.finals) {
+    CHECK(f.s->start == Num(N));  // every run ends at time N
+    Num h = w.eng().number_value(term("h"), f.s);
+    eh += f.w * support::weight_from<Rational>(h);
+    if (h == Num(N)) ptop += f.w;
+  }
+  CHECK(eh == Rational(N, 2));
+  CHECK(ptop == Rational(1, 1024));
+  // Through make_report (exact texts).
+  std::vector<projection::QuerySpec> qs{{"eh", term("h")}, {"top", term("h = 10")}, {"half", term("h >= 5")}};
+  auto r = projection::make_report<Rational>(w.eng(), o, qs, true, {});
+  REQUIRE(r.queries.size() == 3);
+  CHECK_FALSE(r.queries[0].probability);
+  CHECK(r.queries[0].exact == "5");
+  CHECK(r.queries[1].probability);
+  CHECK(r.queries[1].exact == "1/1024");
+  // P(h >= 5) = (C(10,5)+...+C(10,10))/1024 = (252+210+120+45+10+1)/1024 = 638/1024 = 319/512.
+  CHECK(r.queries[2].exact == "319/512");
+  CHECK(r.final_exact == "1");
+  CHECK(r.blocked_exact == "0");
+  // Merging: the 2^10 = 1024 runs collapse to (h, time) configurations, O(N^2).
+  CHECK(o.finals.size() == 11);  // h = 0..10
+  CHECK(o.stats.configurations < 1024 / 2);
+  CHECK(o.stats.merges > 0);
+}
+
+TEST_CASE("projection: merging keeps a long random walk polynomial", "[projection]") {
+  World w(kWalk);
+  REQUIRE(w.ok());
+  PlainStepper st(w.eng());
+  auto starts = starts_for(w, term("walk(40)"));
+  auto o = projection::project_exact<Rational>(st, starts, Limits{});
+  REQUIRE_FALSE(o.error);
+  // 2^40 runs; (h, time) pairs <= 41*41, a few program positions each: a few thousand at most.
+  CHECK(o.stats.configurations < 100000);
+  Rational top(0);
+  for (auto& f : o.finals)
+    if (w.eng().number_value(term("h"), f.s) == Num(40)) top += f.w;
+  Rational expect(1);
+  for (int i = 0; i < 40; ++i) expect /= 2;
+  CHECK(top == expect);
+  // The double engine agrees: E[h] = 20.
+  auto od = projection::project_exact<double>(st, starts, Limits{});
+  REQUIRE_FALSE(od.error);
+  double eh = 0;
+  for (auto& f : od.finals) eh += f.w * w.eng().number_value(term("h"), f.s).to_double();
+  CHECK(eh == Approx(20.0));
+}
+
+TEST_CASE("projection: the horizon cuts mass", "[projection]") {
+  World w(kCoins);
+  REQUIRE(w.ok());
+  PlainStepper st(w.eng());
+  Limits lim;
+  lim.horizon = Num(5);
+  // late = prob(0.5, waitTime(10), nil): the waiting half would jump to 10 > 5: cut.
+  auto o = projection::project_exact<Rational>(st, starts_for(w, term("late")), lim);
+  REQUIRE_FALSE(o.error);
+  CHECK(o.final == Rational(1, 2));
+  CHECK(o.cut == Rational(1, 2));
+  CHECK(o.blocked == Rational(0));
+  auto n = projection::project_naive<Rational>(st, starts_for(w, term("late")), lim);
+  CHECK(n.final == Rational(1, 2));
+  CHECK(n.cut == Rational(1, 2));
+  // The walk to 10 with horizon 5: every run is cut.
+  auto ow = projection::project_exact<Rational>(st, starts_for(w, term("walk(10)")), lim);
+  REQUIRE_FALSE(ow.error);
+  CHECK(ow.cut == Rational(1));
+  CHECK(ow.final == Rational(0));
+  // Horizon 10 is not passed by a jump to 10: all final.
+  lim.horizon = Num(10);
+  auto ok = projection::project_exact<Rational>(st, starts_for(w, term("late")), lim);
+  CHECK(ok.final == Rational(1));
+}
+
+TEST_CASE("projection: max_steps cuts runs", "[projection]") {
+  World w(kCoins);
+  REQUIRE(w.ok());
+  PlainStepper st(w.eng());
+  Limits lim;
+  // coins takes 6 STEPs (3 tosses, 3 actions): with 6 all are final, with 5 all are cut.
+  lim.max_steps = 6;
+  auto o6 = projection::project_exact<Rational>(st, starts_for(w, term("coins")), lim);
+  REQUIRE_FALSE(o6.error);
+  CHECK(o6.final == Rational(1));
+  lim.max_steps = 5;
+  auto o5 = projection::project_exact<Rational>(st, starts_for(w, term("coins")), lim);
+  REQUIRE_FALSE(o5.error);
+  CHECK(o5.cut == Rational(1));
+  auto n5 = projection::project_naive<Rational>(st, starts_for(w, term("coins")), lim);
+  CHECK(n5.cut == Rational(1));
+}
+
+TEST_CASE("projection: max_configs gives an error outcome, not a crash", "[projection]") {
+  World w(kCoins);
+  REQUIRE(w.ok());
+  PlainStepper st(w.eng());
+  Limits lim;
+  lim.max_configs = 5;
+  auto o = projection::project_exact<Rational>(st, starts_for(w, term("walk(10)")), lim);
+  CHECK(o.error);
+  CHECK(o.error_message.find("max-configs") != std::string::npos);
+  auto n = projection::project_naive<double>(st, starts_for(w, term("walk(10)")), lim);
+  CHECK(n.error);
+}
+
+TEST_CASE("projection: a loop without progress in time is an error outcome", "[projection]") {
+  World w(R"pg(
+action(a).
+proc(spin, while(true, a)).
+)pg");
+  REQUIRE(w.ok());
+  PlainStepper st(w.eng());
+  auto o = projection::project_exact<double>(st, starts_for(w, term("spin")), Limits{});
+  CHECK(o.error);
+  CHECK(o.error_message.find("no progress") != std::string::npos);
+}
+
+TEST_CASE("projection: Wilson interval", "[projection][sampling]") {
+  // k = 50, n = 100: p = 0.5, z = 1.96, centre = 0.5,
+  // half = z*sqrt(p(1-p)/n + z^2/(4n^2)) / (1 + z^2/n) = 1.96*0.050951/1.038415 = 0.09617.
+  auto [lo, hi] = projection::wilson(50, 100);
+  CHECK(lo == Approx(0.4038).margin(1e-4));
+  CHECK(hi == Approx(0.5962).margin(1e-4));
+  // k = 0: the lower end is 0; the upper is z^2/(n + z^2) = 3.8415/103.8415 = 0.0370.
+  auto [lo0, hi0] = projection::wilson(0, 100);
+  CHECK(lo0 == Approx(0.0).margin(1e-12));
+  CHECK(hi0 == Approx(0.0370).margin(1e-4));
+  auto [lo1, hi1] = projection::wilson(100, 100);
+  CHECK(hi1 == Approx(1.0).margin(1e-12));
+  CHECK(lo1 == Approx(1 - 0.0370).margin(1e-4));
+}
