@@ -63,7 +63,19 @@ T rec(T t, std::span<const Binding> b) {
     changed = changed || out[i] != t->arg(i);
   }
   if (!changed) return t;
-  return fold(compound(t->name, std::span<const T>(out, t->arity)));
+  // Fold arithmetic on numbers before interning, so no garbage term is made.
+  if (t->arity == 2 && out[0]->is_num() && out[1]->is_num()) {
+    const Num &a = out[0]->num, &c = out[1]->num;
+    switch (t->op) {
+      case Op::Add: return number(a + c);
+      case Op::Sub: return number(a - c);
+      case Op::Mul: return number(a * c);
+      case Op::Div: if (!c.is_zero()) return number(a / c); break;
+      default: break;
+    }
+  }
+  if (t->arity == 1 && t->op == Op::Minus && out[0]->is_num()) return number(-out[0]->num);
+  return compound(t->name, std::span<const T>(out, t->arity));
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "ast/term.hpp"
 
+#include "support/flat_set.hpp"
+
 #include <deque>
 #include <memory>
 #include <mutex>
@@ -17,8 +19,8 @@ struct SymTable {
   std::deque<std::string> names;
 };
 SymTable& symtab() {
-  static SymTable t;
-  return t;
+  static SymTable* t = new SymTable;
+  return *t;
 }
 
 size_t mix(size_t h, size_t v) { return h ^ (v + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2)); }
@@ -34,40 +36,45 @@ struct Key {
 size_t key_hash(Kind k, Sym name, const Num* num, std::span<const T> args) {
   size_t h = mix(static_cast<size_t>(k) * 31 + 7, name);
   if (num) h = mix(h, num->hash());
-  for (T a : args) h = mix(h, reinterpret_cast<size_t>(a) >> 4);
-  return h;
+  for (T a : args) h = mix(h, a->id);
+  return support::fmix64(h);
 }
 
-struct NodeHash {
-  using is_transparent = void;
-  size_t operator()(const Node* n) const { return n->hash; }
-  size_t operator()(const Key& k) const { return k.hash; }
-};
-struct NodeEq {
-  using is_transparent = void;
-  static bool eq(const Node* n, const Key& k) {
-    if (n->hash != k.hash || n->kind != k.kind || n->name != k.name || n->arity != k.args.size()) return false;
-    if (k.num && !n->num.identical(*k.num)) return false;
-    for (size_t i = 0; i < k.args.size(); ++i)
-      if (n->args_[i] != k.args[i]) return false;
-    return true;
+bool node_matches(const Node* n, const Key& k) {
+  if (n->kind != k.kind || n->name != k.name || n->arity != k.args.size()) return false;
+  if (k.num && !n->num.identical(*k.num)) return false;
+  for (size_t i = 0; i < k.args.size(); ++i)
+    if (n->args_[i] != k.args[i]) return false;
+  return true;
+}
+
+// Bump allocation of argument arrays (terms live as long as the process).
+struct ArgArena {
+  std::vector<std::unique_ptr<T[]>> blocks;
+  size_t used = 0, cap = 0;
+  T* alloc(size_t n) {
+    if (used + n > cap) {
+      cap = std::max<size_t>(n, 1 << 16);
+      blocks.push_back(std::make_unique<T[]>(cap));
+      used = 0;
+    }
+    T* p = blocks.back().get() + used;
+    used += n;
+    return p;
   }
-  bool operator()(const Node* a, const Node* b) const { return a == b; }
-  bool operator()(const Node* a, const Key& b) const { return eq(a, b); }
-  bool operator()(const Key& a, const Node* b) const { return eq(b, a); }
 };
 
 struct Table {
   std::mutex m;
-  std::unordered_set<const Node*, NodeHash, NodeEq> set;
+  support::FlatSet<const Node*> set;
   std::deque<Node> nodes;
-  std::deque<std::unique_ptr<T[]>> arg_blocks;
+  ArgArena args;
   std::unordered_map<const Node*, support::Loc> locs;
-  Table() { set.reserve(1 << 16); }
 };
+// Never destroyed: terms are referenced until the process ends.
 Table& table() {
-  static Table t;
-  return t;
+  static Table* t = new Table;
+  return *t;
 }
 
 Op classify(Kind kind, Sym name, size_t arity);
@@ -77,8 +84,7 @@ T intern(Kind kind, Sym name, const Num* num, std::span<const T> args) {
   Key k{kind, name, num, args, key_hash(kind, name, num, args)};
   std::unique_lock<std::mutex> lock(tb.m, std::defer_lock);
   if (g_threads) lock.lock();
-  auto it = tb.set.find(k);
-  if (it != tb.set.end()) return *it;
+  if (const Node* found = tb.set.find(k.hash, [&](const Node* n) { return node_matches(n, k); })) return found;
   Node& n = tb.nodes.emplace_back();
   n.kind = kind;
   n.name = name;
@@ -89,19 +95,18 @@ T intern(Kind kind, Sym name, const Num* num, std::span<const T> args) {
   n.ground = kind != Kind::Var;
   n.depth = 1;
   if (!args.empty()) {
-    auto block = std::make_unique<T[]>(args.size());
+    T* block = tb.args.alloc(args.size());
     for (size_t i = 0; i < args.size(); ++i) {
       block[i] = args[i];
       n.ground = n.ground && args[i]->ground;
       n.depth = std::max(n.depth, args[i]->depth + 1);
     }
-    n.args_ = block.get();
-    tb.arg_blocks.push_back(std::move(block));
+    n.args_ = block;
   } else {
     n.args_ = nullptr;
   }
   n.op = classify(kind, name, args.size());
-  tb.set.insert(&n);
+  tb.set.insert(n.hash, &n);
   return &n;
 }
 

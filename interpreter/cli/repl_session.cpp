@@ -131,6 +131,19 @@ json time_json(const Num& t) {
   return support::json_round(t.to_double());
 }
 
+// `t` with the kernel's waiting loop (the body of kernelProc) shown as kernelProc.
+T fold_kernel(T t, T kernel_body, T kernel) {
+  if (t == kernel_body) return kernel;
+  if (!t->is_compound() || t->ground == false) return t;
+  std::vector<T> args;
+  bool changed = false;
+  for (T a : t->args()) {
+    args.push_back(fold_kernel(a, kernel_body, kernel));
+    changed |= args.back() != a;
+  }
+  return changed ? ast::compound(t->name, args) : t;
+}
+
 // At most `max` characters (UTF-8 code points), with "…" when cut.
 std::string compact(const std::string& s, size_t max = 60) {
   size_t count = 0;
@@ -267,7 +280,9 @@ struct Ops {
     T f;
     if (!lower(s, arg, diags, f)) return false;
     if (!check::is_formula(d, f)) {
-      s.error(arg.loc, "bel(F) needs a formula, but '" + ast::show(f) + "' is a value, not a formula");
+      bool unknown = (f->is_atom() || f->is_compound()) && f->op == Op::User && !d.fluent(f->name, f->arity);
+      s.error(arg.loc, "bel(F) needs a formula, but '" + ast::show(f) + "' is " +
+                           (unknown ? "not a declared fluent" : "a value, not a formula"));
       return false;
     }
     W v = upd(s).bel(cur(s), f);
@@ -421,6 +436,9 @@ struct Ops {
       return true;
     }
     std::cout << fmt::format("belief at t={}: {}\n", s.st_.now.to_string(), configs(es.size()));
+    T kernel = ast::atom(ast::names().kernel);
+    const domain::ProcDecl* kp = d.proc(ast::names().kernel, 0);
+    T kernel_body = kp ? kp->body : nullptr;
     std::vector<std::vector<std::string>> rows;
     std::vector<std::string> head{"weight"};
     for (auto& n : differ) head.push_back(n);
@@ -429,7 +447,7 @@ struct Ops {
     for (size_t i = 0; i < es.size(); ++i) {
       std::vector<std::string> r{weight_text(es[i]->w, s.exact_)};
       for (auto& n : differ) r.push_back(ast::show(vals[n][i]));
-      r.push_back(compact(ast::show(es[i]->ll)));
+      r.push_back(compact(ast::show(fold_kernel(es[i]->ll, kernel_body, kernel))));
       rows.push_back(r);
     }
     std::vector<size_t> width(head.size(), 0);
@@ -937,11 +955,24 @@ bool Session::clauses(uint32_t id) {
       pending.push_back(i);
       continue;
     }
-    if (!flush()) return false;
-    bool ok = exact_ ? Ops<Rational>::command(*this, c, k) : Ops<double>::command(*this, c, k);
-    if (!ok) return false;
+    if (!flush() || !(exact_ ? Ops<Rational>::command(*this, c, k) : Ops<double>::command(*this, c, k))) {
+      if (i > 0) {
+        support::Diagnostics n;
+        n.note(cl[0].loc, "the whole input is undone, the clauses before the error too");
+        print_diags(n);
+      }
+      return false;
+    }
   }
-  return flush();
+  if (!flush()) {
+    if (cl.size() > 1) {
+      support::Diagnostics n;
+      n.note(cl[0].loc, "the whole input is undone, the clauses before the error too");
+      print_diags(n);
+    }
+    return false;
+  }
+  return true;
 }
 
 bool Session::handle(const std::string& text) {

@@ -21,6 +21,8 @@ nlohmann::ordered_json stats_json(const projection::Stats& s, bool full) {
     j["merges"] = s.merges;
     j["peak_configurations"] = s.peak_configurations;
     j["peak_memory_kb"] = s.peak_rss_kb;
+    j["terms"] = s.terms;
+    j["states"] = s.states;
   }
   j["seconds"] = s.seconds;
   return j;
@@ -90,8 +92,9 @@ void print_text(const Report& r, const std::string& file, size_t nstarts, bool e
     auto& s = r.stats;
     std::cout << fmt::format(
         "stats\n  configurations       {}\n  transitions          {}\n  merges               {}\n"
-        "  peak configurations  {}\n  peak memory          {} KiB\n  seconds              {:.6f}\n",
-        s.configurations, s.transitions, s.merges, s.peak_configurations, s.peak_rss_kb, s.seconds);
+        "  peak configurations  {}\n  peak memory          {} KiB\n  interned terms       {}\n  interned states      {}\n"
+        "  seconds              {:.6f}\n",
+        s.configurations, s.transitions, s.merges, s.peak_configurations, s.peak_rss_kb, s.terms, s.states, s.seconds);
   }
 }
 

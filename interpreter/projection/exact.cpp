@@ -198,6 +198,8 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
   }
   out.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out.stats.peak_rss_kb = peak_rss_kb();
+  out.stats.terms = ast::interned_count();
+  out.stats.states = semantics::interned_states();
   return out;
 }
 
@@ -265,6 +267,8 @@ Outcome<W> project_naive(Stepper& st, const std::vector<Start>& starts, const Li
   }
   out.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out.stats.peak_rss_kb = peak_rss_kb();
+  out.stats.terms = ast::interned_count();
+  out.stats.states = semantics::interned_states();
   return out;
 }
 

@@ -18,6 +18,8 @@ struct Stats {
   uint64_t peak_configurations = 0;
   double seconds = 0;
   uint64_t peak_rss_kb = 0;
+  uint64_t terms = 0;   // interned terms (programs, values) at the end
+  uint64_t states = 0;  // interned world states at the end
 };
 
 template <class W>

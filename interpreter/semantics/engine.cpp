@@ -16,6 +16,15 @@ constexpr int kMaxRecursion = 20000;
 
 T bool_atom(bool b) { return b ? names().t_true : names().t_false; }
 
+// [H | R], written H when R is nil: [H] and H have the same turns and Final
+// (up to one silent step), and without this a while loop at the end of a
+// sequence would nest one level deeper on every iteration ([[[P, W]]]).
+T seq(T h, T rest) {
+  if (rest->op == Op::Nil) return h;
+  T a[2] = {h, rest};
+  return ast::compound(names().cons, a);
+}
+
 bool values_equal(T a, T b) {
   if (a == b) return true;
   if (a->is_num() && b->is_num()) return a->num == b->num;
@@ -572,16 +581,11 @@ Turn Engine::turn_rec(T p, State s, int depth) {
           r.prog = rest;
           if (h->op == Op::Print) r.printed = h;
           return r;
-        case TurnKind::Silent: {
-          T a[2] = {th.prog, rest};
-          th.prog = ast::compound(n.cons, a);
+        case TurnKind::Silent:
+          th.prog = seq(th.prog, rest);
           return th;
-        }
         case TurnKind::Step:
-          for (int i = 0; i < th.n; ++i) {
-            T a[2] = {th.br[i].prog, rest};
-            th.br[i].prog = ast::compound(n.cons, a);
-          }
+          for (int i = 0; i < th.n; ++i) th.br[i].prog = seq(th.br[i].prog, rest);
           return th;
         case TurnKind::Wait:
           return th;

@@ -1,5 +1,7 @@
 #include "semantics/state.hpp"
 
+#include "support/flat_set.hpp"
+
 #include <algorithm>
 #include <deque>
 #include <mutex>
@@ -10,9 +12,6 @@ namespace {
 
 size_t mix(size_t h, size_t v) { return h ^ (v + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2)); }
 
-struct Hash {
-  size_t operator()(const StateNode* s) const { return s->hash; }
-};
 struct Eq {
   bool operator()(const StateNode* a, const StateNode* b) const {
     return a->hash == b->hash && a->start.identical(b->start) && a->kv == b->kv;
@@ -21,27 +20,28 @@ struct Eq {
 
 struct Table {
   std::mutex m;
-  std::unordered_set<const StateNode*, Hash, Eq> set;
+  support::FlatSet<const StateNode*> set;
   std::deque<StateNode> nodes;
 };
 Table& table() {
-  static Table t;
-  return t;
+  static Table* t = new Table;  // never destroyed: states live until exit
+  return *t;
 }
 bool g_lock = false;
 
 State intern(StateNode&& n) {
   n.hash = n.start.hash();
   for (auto& [k, v] : n.kv) n.hash = mix(mix(n.hash, k->id), v->id);
+  n.hash = support::fmix64(n.hash);
   Table& tb = table();
   std::unique_lock<std::mutex> lock(tb.m, std::defer_lock);
   if (g_lock) lock.lock();
-  auto it = tb.set.find(&n);
-  if (it != tb.set.end()) return *it;
+  Eq eq;
+  if (const StateNode* f = tb.set.find(n.hash, [&](const StateNode* x) { return eq(x, &n); })) return f;
   tb.nodes.push_back(std::move(n));
   StateNode& stored = tb.nodes.back();
   stored.id = static_cast<uint32_t>(tb.nodes.size());
-  tb.set.insert(&stored);
+  tb.set.insert(stored.hash, &stored);
   return &stored;
 }
 

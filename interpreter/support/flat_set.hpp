@@ -1,0 +1,69 @@
+// An open-addressing hash set of pointers for the intern tables: one probe
+// sequence in a flat array, no allocation per element. Elements are never
+// removed. `Hash` gives an element's (cached) hash; `Match(elem, key)` says
+// whether an element is the one looked for.
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace pg::support {
+
+// A strong 64-bit finaliser (murmur3) so that linear probing sees well
+// spread hashes even when the inputs are pointers or small integers.
+inline uint64_t fmix64(uint64_t k) {
+  k ^= k >> 33;
+  k *= 0xff51afd7ed558ccdull;
+  k ^= k >> 33;
+  k *= 0xc4ceb9fe1a85ec53ull;
+  k ^= k >> 33;
+  return k;
+}
+
+template <class P>
+class FlatSet {
+ public:
+  FlatSet() : slots_(1024, nullptr), hashes_(1024, 0) {}
+
+  // Finds the element matching `match` with hash h, or nullptr.
+  template <class Match>
+  P find(uint64_t h, Match&& match) const {
+    size_t mask = slots_.size() - 1;
+    for (size_t i = h & mask;; i = (i + 1) & mask) {
+      P e = slots_[i];
+      if (!e) return nullptr;
+      if (hashes_[i] == h && match(e)) return e;
+    }
+  }
+
+  // Inserts an element known to be absent.
+  void insert(uint64_t h, P e) {
+    if ((size_ + 1) * 2 > slots_.size()) grow();
+    place(h, e);
+    ++size_;
+  }
+
+  size_t size() const { return size_; }
+
+ private:
+  void place(uint64_t h, P e) {
+    size_t mask = slots_.size() - 1;
+    size_t i = h & mask;
+    while (slots_[i]) i = (i + 1) & mask;
+    slots_[i] = e;
+    hashes_[i] = h;
+  }
+  void grow() {
+    std::vector<P> old = std::move(slots_);
+    std::vector<uint64_t> oldh = std::move(hashes_);
+    slots_.assign(old.size() * 2, nullptr);
+    hashes_.assign(old.size() * 2, 0);
+    for (size_t i = 0; i < old.size(); ++i)
+      if (old[i]) place(oldh[i], old[i]);
+  }
+  std::vector<P> slots_;
+  std::vector<uint64_t> hashes_;
+  size_t size_ = 0;
+};
+
+}  // namespace pg::support
