@@ -269,3 +269,67 @@ TEST_CASE("projection: Wilson interval", "[projection][sampling]") {
   CHECK(hi1 == Approx(1.0).margin(1e-12));
   CHECK(lo1 == Approx(1 - 0.0370).margin(1e-4));
 }
+
+TEST_CASE("projection: a long loop neither nests deeper nor hits a depth limit", "[projection]") {
+  // 25000 iterations (more than the engine's 20000-level recursion limit): every
+  // run is final with n = 25000, and the remaining program stays shallow.
+  World w(R"pg(
+fluent(n, number).
+action(inc, [n := n + 1]).
+proc(loop, [while(start < 25000, [inc, waitTime(1)]), inc]).
+)pg");
+  REQUIRE(w.ok());
+  PlainStepper st(w.eng());
+  auto o = projection::project_exact<Rational>(st, starts_for(w, term("loop")), Limits{});
+  INFO(o.error_message);
+  REQUIRE_FALSE(o.error);
+  CHECK(o.final == Rational(1));
+  REQUIRE(o.finals.size() == 1);
+  CHECK(w.eng().number_value(term("n"), o.finals[0].s) == Num(25001));
+  CHECK(o.finals[0].s->start == Num(25000));
+  // The program after k iterations has bounded depth.
+  projection::Config c{term("[while(true, [inc, ?(true)]), inc]"), w.s0(), nullptr, 0};
+  uint32_t max_depth = 0;
+  for (int i = 0; i < 200; ++i) {
+    auto r = st.resolve(c);
+    REQUIRE(r.kind == projection::Resolution::Step);
+    c = r.ch[0].c;
+    max_depth = std::max(max_depth, c.prog->depth);
+  }
+  CHECK(max_depth < 20);
+}
+
+TEST_CASE("projection: the no-progress error names the loop's own source line", "[projection][!mayfail]") {
+  // LANGUAGE.md section 4: "A configuration that recurs at the same time ... is
+  // reported as an error naming the loop's source line". The loop is the
+  // recursive procedure on line 3 of loop.pg, not a line of the prelude.
+  World w("action(a).\n"
+          "\n"
+          "proc(rec, [a, rec]).\n",
+          "loop.pg");
+  REQUIRE(w.ok());
+  PlainStepper st(w.eng());
+  auto o = projection::project_exact<double>(st, starts_for(w, term("rec")), Limits{});
+  REQUIRE(o.error);
+  CHECK(o.error_message.find("no progress") != std::string::npos);
+  REQUIRE(o.error_loc.known());
+  CHECK(pg::support::sources().get(o.error_loc.file).name == "loop.pg");
+  CHECK(o.error_loc.line == 3);
+}
+
+TEST_CASE("projection: the no-progress error names this domain's line, not an earlier identical term's",
+          "[projection][!mayfail]") {
+  // Terms are interned process-wide and keep the location where they were first
+  // read, so `while(true, a)` read earlier by another domain (the test above, in
+  // first.pg) is reported there. Here the loop is on line 2 of spin.pg.
+  World w1("action(a).\n\n\nproc(other, while(true, a)).\n", "first.pg");
+  REQUIRE(w1.ok());
+  World w2("action(a).\nproc(spin, while(true, a)).\n", "spin.pg");
+  REQUIRE(w2.ok());
+  PlainStepper st2(w2.eng());
+  auto o2 = projection::project_exact<double>(st2, starts_for(w2, term("spin")), Limits{});
+  REQUIRE(o2.error);
+  REQUIRE(o2.error_loc.known());
+  CHECK(pg::support::sources().get(o2.error_loc.file).name == "spin.pg");
+  CHECK(o2.error_loc.line == 2);
+}
