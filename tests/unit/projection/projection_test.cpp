@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "../support/test_helpers.hpp"
+#include "projection/closed_loop.hpp"
 #include "projection/exact.hpp"
 #include "projection/report.hpp"
 #include "projection/sampling.hpp"
@@ -332,4 +333,32 @@ TEST_CASE("projection: the no-progress error names this domain's line, not an ea
   REQUIRE(o2.error_loc.known());
   CHECK(pg::support::sources().get(o2.error_loc.file).name == "spin.pg");
   CHECK(o2.error_loc.line == 2);
+}
+
+TEST_CASE("projection: closed loop of the paper's savePaint", "[projection][closed_loop]") {
+  // savePaint inspects while Bel(fl) is neither 1 nor <= 0.001. Bel(fl) after
+  // 0, 1, 2, 3 OKs: 3/10, 3/73, 3/703, 3/7003 (<= 0.001): at most 3 inspections.
+  // Good widget (0.7): 3 OKs, 3 inspections. Flawed (0.3): notok at the first
+  // (0.9, 1 inspection), second (0.1*0.9, 2) or third (0.01*0.9, 3), or three OKs
+  // (0.001, 3, then shipped: falsely). E[inspections] = 0.7*3 + 0.3*(0.9*1 + 0.09*2 + 0.009*3 + 0.001*3)
+  // = 2.1 + 0.3*1.11 = 2.433.
+  // P(falsely shipped) = 0.3*0.001 = 3/10000; painting succeeds with 0.95.
+  World w(pgtest::read_file(pgtest::repo_file("programs/shipreject.pg")), "shipreject.pg");
+  INFO(w.errors());
+  REQUIRE(w.ok());
+  auto init = w.eng().initial_states();
+  T prog = ast::compound("withPol", {term("kernelProc"), term("savePaint")});
+  std::vector<projection::QuerySpec> qs{{"insp", term("inspections")},
+                                        {"atMost3", term("inspections =< 3")},
+                                        {"falselyShipped", term("fl & er")},
+                                        {"wronglyRejected", term("neg(fl) & er")},
+                                        {"painted", term("pa")}};
+  auto r = projection::project_closed_loop<Rational>(w.eng(), init, prog, Limits{}, qs, false, true);
+  CHECK(r.final_exact == "1");
+  REQUIRE(r.queries.size() == 5);
+  CHECK(r.queries[0].exact == "2433/1000");
+  CHECK(r.queries[1].exact == "1");
+  CHECK(r.queries[2].exact == "3/10000");
+  CHECK(r.queries[3].exact == "0");
+  CHECK(r.queries[4].exact == "19/20");
 }
