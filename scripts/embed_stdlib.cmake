@@ -5,7 +5,7 @@ set(body "#include <string_view>\n#include <utility>\n#include <vector>\nnamespa
 foreach(f ${files})
   get_filename_component(name ${f} NAME)
   file(READ ${f} content)
-  set(body "${body}    {\"stdlib/${name}\", R\"PGSTDLIB(${content})PGSTDLIB\"},\n")
+  set(body "${body}    {\"<stdlib>/${name}\", R\"PGSTDLIB(${content})PGSTDLIB\"},\n")
 endforeach()
 set(body "${body}  };\n  return v;\n}\n}  // namespace pg\n")
 file(WRITE ${OUT}.tmp "${body}")

@@ -11,7 +11,7 @@ file(GLOB_RECURSE PGOLOG_GOLDEN CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/go
 foreach(g ${PGOLOG_GOLDEN})
   file(RELATIVE_PATH rel ${CMAKE_CURRENT_SOURCE_DIR}/golden ${g})
   add_test(NAME "golden:${rel}"
-           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/golden_runner.py $<TARGET_FILE:pgolog> ${g}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/golden_runner.py $<TARGET_FILE:pgolog> tests/golden/${rel}
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties("golden:${rel}" PROPERTIES LABELS "fast;golden")
 endforeach()

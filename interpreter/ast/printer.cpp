@@ -126,7 +126,7 @@ void put(std::string& out, T t, int max_prio) {
     if (paren) out += ')';
     return;
   }
-  out += quote_atom(sym_name(t->name));
+  out += t->op == Op::Test ? std::string("?") : quote_atom(sym_name(t->name));
   put_args(out, t);
 }
 

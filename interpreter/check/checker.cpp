@@ -48,6 +48,7 @@ std::string text(const SynTerm& t) {
       return s + "]";
     }
     case SynKind::Compound: {
+      if (t.name == "-" && t.args.size() == 1 && t.args[0].kind == SynKind::Number) return "-" + t.args[0].name;
       if (t.args.size() == 2 && !std::isalpha(static_cast<unsigned char>(t.name[0])))
         return text(t.args[0]) + (t.name == "v" ? " v " : t.name) + text(t.args[1]);
       std::string s = t.name + "(";
@@ -200,7 +201,7 @@ struct Checker {
         if (!f) {
           if (fluent_other_arity(t.name, 0))
             err(t, "fluent " + q(t.name) + " takes " + std::to_string(fluent_other_arity(t.name, 0)->arity) +
-                       " arguments, not 0");
+                       (fluent_other_arity(t.name, 0)->arity == 1 ? " argument" : " arguments") + ", not 0");
           else
             err(t, "undefined fluent " + q(t.name));
           return;
@@ -436,7 +437,7 @@ struct Checker {
       if (const FluentDecl* o = fluent_other_arity(f.name, f.args.size()))
         return err(f, "fluent " + q(f.name) + " takes " + std::to_string(o->arity) + " argument" +
                           (o->arity == 1 ? "" : "s") + ", not " + std::to_string(f.args.size()));
-      return err(f, "undefined fluent " + q(f.kind == SynKind::Atom || f.kind == SynKind::Compound ? sig_text(ast::sym(f.name), static_cast<uint32_t>(f.args.size())) : text(f)));
+      return err(f, "undefined fluent " + q(f.kind == SynKind::Compound ? sig_text(ast::sym(f.name), static_cast<uint32_t>(f.args.size())) : text(f)));
     }
     if (fd->builtin && f.name == "start") err(f, "'start' changes only through tUpdate(T)");
     if (relational && fd->type != FluentType::Bool) err(f, "set/clip need a boolean fluent, but " + q(text(f)) + " is not boolean");
@@ -596,7 +597,7 @@ struct Checker {
         if (const FluentDecl* o = fluent_other_arity(f.name, f.args.size()))
           err(f, "fluent " + q(f.name) + " takes " + std::to_string(o->arity) + " argument" + (o->arity == 1 ? "" : "s") + ", not " + std::to_string(f.args.size()));
         else
-          err(f, "undefined fluent " + q(sig_text(ast::sym(f.name), static_cast<uint32_t>(f.args.size()))));
+          err(f, "undefined fluent " + q(f.args.empty() ? f.name : sig_text(ast::sym(f.name), static_cast<uint32_t>(f.args.size()))));
       } else {
         err(f, "initially/2 expects a fluent, got " + q(text(f)));
       }
@@ -691,9 +692,9 @@ bool is_formula(const Domain& d, T t) {
 }
 
 void check_domain(const Domain& d, support::Diagnostics& diags, const CheckOptions& opt) {
-  Checker c{d, diags};
+  Checker c{d, diags, false, "", {}};
   for (auto& cl : d.clauses) {
-    if (cl->loc.known() && support::sources().get(cl->loc.file).name.rfind("stdlib/", 0) == 0) continue;
+    if (cl->loc.known() && support::sources().get(cl->loc.file).name.rfind("<stdlib>/", 0) == 0) continue;
     c.clause(*cl);
   }
   const auto* mainp = d.proc(ast::sym(opt.main), 0);
@@ -714,7 +715,7 @@ void check_domain(const Domain& d, support::Diagnostics& diags, const CheckOptio
 }
 
 void check_expression(const Domain& d, const SynTerm& t, support::Diagnostics& diags) {
-  Checker c{d, diags};
+  Checker c{d, diags, false, "", {}};
   if (c.is_formula_syn(t) || (c.fluent_of(t) && c.fluent_of(t)->type == FluentType::Bool))
     c.formula(t, {});
   else
@@ -722,7 +723,7 @@ void check_expression(const Domain& d, const SynTerm& t, support::Diagnostics& d
 }
 
 void check_program_term(const Domain& d, const SynTerm& t, bool rp, support::Diagnostics& diags) {
-  Checker c{d, diags};
+  Checker c{d, diags, false, "", {}};
   c.program(t, {});
   if (rp) {
     support::Diagnostics tmp;

@@ -375,7 +375,7 @@ void load_clauses(Domain& d, std::vector<SynTerm> clauses, const std::string& ba
   for (auto& c : clauses) {
     d.clauses.push_back(std::make_unique<SynTerm>(std::move(c)));
     const SynTerm& s = *d.clauses.back();
-    l.stdlib = s.loc.known() && support::sources().get(s.loc.file).name.rfind("stdlib/", 0) == 0;
+    l.stdlib = s.loc.known() && support::sources().get(s.loc.file).name.rfind("<stdlib>/", 0) == 0;
     l.clause(s);
   }
   // Observable declarations apply to fluents declared anywhere.

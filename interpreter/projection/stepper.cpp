@@ -16,7 +16,7 @@ support::Loc describe_loop(T prog, std::string& what) {
   while (!stack.empty()) {
     T t = stack.back();
     stack.pop_back();
-    support::Loc l = ast::loc_of(t);
+    support::Loc l = t->is_compound() ? ast::loc_of(t) : support::Loc{};
     if (l.known()) {
       if (t->op == ast::Op::While) {
         what = "while loop";

@@ -564,7 +564,7 @@ Turn Engine::turn_rec(T p, State s, int depth) {
     case Op::Prob: {
       Num pr = number_value(p->arg(0), s);
       if (pr.sign() < 0 || pr > Num(1))
-        fail(p->arg(0), "probability " + pr.to_string() + " of '" + show(p->arg(0)) + "' is outside [0,1]");
+        fail(p, "probability " + pr.to_string() + " of '" + show(p->arg(0)) + "' is outside [0,1]");
       T b = p->arity == 3 ? p->arg(2) : n.t_nil;
       r.kind = TurnKind::Step;
       if (!pr.is_zero()) r.br[r.n++] = Branch{pr, p->arg(1), s, n.t_tosshead};

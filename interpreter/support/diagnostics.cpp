@@ -15,14 +15,45 @@ void Diagnostics::append(const Diagnostics& other) {
 }
 
 void Diagnostics::sort() {
-  std::stable_sort(items_.begin(), items_.end(), [](const Diagnostic& a, const Diagnostic& b) {
-    return std::tie(a.loc.file, a.loc.line, a.loc.col) < std::tie(b.loc.file, b.loc.line, b.loc.col);
+  // A note belongs to the diagnostic before it and stays right after it.
+  struct Item {
+    Diagnostic d;
+    Loc key;
+    size_t group, order;
+  };
+  std::vector<Item> items;
+  size_t group = 0;
+  Loc key;
+  for (size_t i = 0; i < items_.size(); ++i) {
+    if (items_[i].severity != Severity::Note || i == 0) {
+      group = i;
+      key = items_[i].loc;
+    }
+    items.push_back(Item{items_[i], key, group, i});
+  }
+  std::stable_sort(items.begin(), items.end(), [](const Item& a, const Item& b) {
+    return std::tie(a.key.file, a.key.line, a.key.col, a.group, a.order) <
+           std::tie(b.key.file, b.key.line, b.key.col, b.group, b.order);
   });
+  std::vector<Diagnostic> out;
   auto same = [](const Diagnostic& a, const Diagnostic& b) {
     return a.severity == b.severity && a.loc.file == b.loc.file && a.loc.line == b.loc.line &&
            a.loc.col == b.loc.col && a.message == b.message;
   };
-  items_.erase(std::unique(items_.begin(), items_.end(), same), items_.end());
+  for (size_t i = 0; i < items.size(); ++i) {
+    // Drop an exact repetition of a whole group (same first diagnostic).
+    bool dup = false;
+    if (items[i].d.severity != Severity::Note)
+      for (auto& o : out)
+        if (same(o, items[i].d)) dup = true;
+    if (dup) {
+      size_t g = items[i].group;
+      while (i + 1 < items.size() && items[i + 1].group == g) ++i;
+      continue;
+    }
+    out.push_back(items[i].d);
+  }
+  items_ = std::move(out);
   errors_ = static_cast<size_t>(
       std::count_if(items_.begin(), items_.end(), [](auto& d) { return d.severity == Severity::Error; }));
 }
