@@ -2,10 +2,12 @@
 
 #include "support/flat_set.hpp"
 
+#include <atomic>
 #include <deque>
 #include <memory>
 #include <mutex>
 #include <unordered_map>
+#include <stdexcept>
 #include <unordered_set>
 
 namespace pg::ast {
@@ -13,10 +15,14 @@ namespace {
 
 bool g_threads = false;
 
+// Names are appended under a lock and read without one: they live in
+// fixed chunks that never move.
+constexpr size_t kChunk = 4096, kMaxChunks = 4096;
 struct SymTable {
   std::mutex m;
   std::unordered_map<std::string, Sym> ids;
-  std::deque<std::string> names;
+  std::atomic<std::string*> chunks[kMaxChunks] = {};
+  size_t count = 0;
 };
 SymTable& symtab() {
   static SymTable* t = new SymTable;
@@ -64,11 +70,19 @@ struct ArgArena {
   }
 };
 
-struct Table {
+// The intern table is split into shards by hash so that sampling threads
+// rarely wait for each other.
+constexpr size_t kShards = 64;
+struct Shard {
   std::mutex m;
   support::FlatSet<const Node*> set;
   std::deque<Node> nodes;
   ArgArena args;
+};
+struct Table {
+  Shard shards[kShards];
+  std::atomic<uint32_t> next_id{0};
+  std::mutex loc_m;
   std::unordered_map<const Node*, support::Loc> locs;
 };
 // Never destroyed: terms are referenced until the process ends.
@@ -82,20 +96,21 @@ Op classify(Kind kind, Sym name, size_t arity);
 T intern(Kind kind, Sym name, const Num* num, std::span<const T> args) {
   Table& tb = table();
   Key k{kind, name, num, args, key_hash(kind, name, num, args)};
-  std::unique_lock<std::mutex> lock(tb.m, std::defer_lock);
+  Shard& sh = tb.shards[k.hash >> 58];
+  std::unique_lock<std::mutex> lock(sh.m, std::defer_lock);
   if (g_threads) lock.lock();
-  if (const Node* found = tb.set.find(k.hash, [&](const Node* n) { return node_matches(n, k); })) return found;
-  Node& n = tb.nodes.emplace_back();
+  if (const Node* found = sh.set.find(k.hash, [&](const Node* n) { return node_matches(n, k); })) return found;
+  Node& n = sh.nodes.emplace_back();
   n.kind = kind;
   n.name = name;
   if (num) n.num = *num;
   n.arity = static_cast<uint32_t>(args.size());
   n.hash = k.hash;
-  n.id = static_cast<uint32_t>(tb.nodes.size());
+  n.id = tb.next_id.fetch_add(1, std::memory_order_relaxed) + 1;
   n.ground = kind != Kind::Var;
   n.depth = 1;
   if (!args.empty()) {
-    T* block = tb.args.alloc(args.size());
+    T* block = sh.args.alloc(args.size());
     for (size_t i = 0; i < args.size(); ++i) {
       block[i] = args[i];
       n.ground = n.ground && args[i]->ground;
@@ -106,7 +121,7 @@ T intern(Kind kind, Sym name, const Num* num, std::span<const T> args) {
     n.args_ = nullptr;
   }
   n.op = classify(kind, name, args.size());
-  tb.set.insert(n.hash, &n);
+  sh.set.insert(n.hash, &n);
   return &n;
 }
 
@@ -117,17 +132,17 @@ Sym sym(std::string_view name) {
   std::lock_guard<std::mutex> g(t.m);
   auto it = t.ids.find(std::string(name));
   if (it != t.ids.end()) return it->second;
-  Sym id = static_cast<Sym>(t.names.size());
-  t.names.emplace_back(name);
-  t.ids.emplace(std::string(name), id);
-  return id;
+  size_t id = t.count;
+  if (id / kChunk >= kMaxChunks) throw std::length_error("too many distinct names");
+  if (id % kChunk == 0) t.chunks[id / kChunk].store(new std::string[kChunk], std::memory_order_release);
+  t.chunks[id / kChunk].load(std::memory_order_relaxed)[id % kChunk] = std::string(name);
+  ++t.count;
+  t.ids.emplace(std::string(name), static_cast<Sym>(id));
+  return static_cast<Sym>(id);
 }
 
 const std::string& sym_name(Sym s) {
-  SymTable& t = symtab();
-  std::unique_lock<std::mutex> lock(t.m, std::defer_lock);
-  if (g_threads) lock.lock();
-  return t.names[s];
+  return symtab().chunks[s / kChunk].load(std::memory_order_acquire)[s % kChunk];
 }
 
 const Names& names() {
@@ -280,12 +295,12 @@ bool list_elems(T t, std::vector<T>& out) {
   return t->is_atom(n.nil);
 }
 
-size_t interned_count() { return table().nodes.size(); }
+size_t interned_count() { return table().next_id.load(); }
 void enable_thread_safety() { g_threads = true; }
 
 support::Loc loc_of(T t) {
   Table& tb = table();
-  std::unique_lock<std::mutex> lock(tb.m, std::defer_lock);
+  std::unique_lock<std::mutex> lock(tb.loc_m, std::defer_lock);
   if (g_threads) lock.lock();
   auto it = tb.locs.find(t);
   return it == tb.locs.end() ? support::Loc{} : it->second;
@@ -294,7 +309,7 @@ support::Loc loc_of(T t) {
 void set_loc(T t, support::Loc loc) {
   if (!loc.known()) return;
   Table& tb = table();
-  std::unique_lock<std::mutex> lock(tb.m, std::defer_lock);
+  std::unique_lock<std::mutex> lock(tb.loc_m, std::defer_lock);
   if (g_threads) lock.lock();
   tb.locs.emplace(t, loc);
 }

@@ -1,4 +1,5 @@
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
@@ -96,7 +97,9 @@ int cmd_project(const std::vector<std::string>& args) {
 
   semantics::Engine e(d);
   try {
-    auto init = projection::initial_situations(e);
+    bool draw_priors = vm.count("samples") && !closed && d.initial_beliefs.empty() && !vm.count("traces");
+    std::vector<std::pair<support::Num, semantics::State>> init;
+    if (!draw_priors) init = projection::initial_situations(e);
     ast::T mainp = ast::atom(main);
     ast::T prog = d.has_processes() ? ast::compound("withPol", {ast::atom(ast::names().kernel), mainp}) : mainp;
     Report r;
@@ -107,6 +110,7 @@ int cmd_project(const std::vector<std::string>& args) {
       so.threads = vm["threads"].as<unsigned>();
       so.closed_loop = closed;
       so.progress = isatty(2) != 0;
+      so.draw_priors = draw_priors;
       r = projection::project_sampled(d, init, prog, lim, qs, so);
     } else if (closed) {
       r = exact ? projection::project_closed_loop<support::Rational>(e, init, prog, lim, qs, vm.count("no-merge") > 0, true)
@@ -131,7 +135,7 @@ int cmd_project(const std::vector<std::string>& args) {
     if (format == "json")
       print_json(r, exact, vm.count("stats") > 0);
     else
-      print_text(r, file, init.size(), exact, vm.count("stats") > 0);
+      print_text(r, file, draw_priors ? 0 : init.size(), exact, vm.count("stats") > 0);
     if (vm.count("traces")) {
       projection::PlainStepper st(e);
       std::vector<projection::Start> starts;

@@ -70,8 +70,8 @@ static std::string with_exact(double v, const std::string& ex, bool exact) {
 }
 
 void print_text(const Report& r, const std::string& file, size_t nstarts, bool exact, bool stats) {
-  std::cout << fmt::format("projection of '{}' in {} from {} initial situation{}{}\n", r.program, file, nstarts,
-                           nstarts == 1 ? "" : "s",
+  std::cout << fmt::format("projection of '{}' in {} from {}{}\n", r.program, file,
+                           nstarts == 0 ? std::string("the initial priors") : fmt::format("{} initial situation{}", nstarts, nstarts == 1 ? "" : "s"),
                            r.samples ? fmt::format(" ({} samples, seed {})", *r.samples, *r.seed) : "");
   std::cout << fmt::format("  final    {}\n", with_exact(r.final, r.final_exact, exact));
   std::cout << fmt::format("  blocked  {}\n", with_exact(r.blocked, r.blocked_exact, exact));

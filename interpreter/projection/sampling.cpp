@@ -74,10 +74,15 @@ void worker(const domain::Domain& d, const std::vector<std::pair<Num, State>>& i
       uint64_t i = next.fetch_add(1);
       if (i >= opt.samples) break;
       std::mt19937_64 g(mix_seed(opt.seed, i));
-      double r = uniform(g) * total;
-      size_t k = 0;
-      while (k + 1 < starts.size() && r >= starts[k].w.to_double()) r -= starts[k++].w.to_double();
-      Config c = starts[k].c;
+      Config c;
+      if (opt.draw_priors) {
+        c = Config{prog, e.sample_initial_state([&] { return uniform(g); }), nullptr, 0};
+      } else {
+        double r = uniform(g) * total;
+        size_t k = 0;
+        while (k + 1 < starts.size() && r >= starts[k].w.to_double()) r -= starts[k++].w.to_double();
+        c = starts[k].c;
+      }
       uint64_t steps = 0, same_time = 0;
       for (;;) {
         Resolution res = st->resolve(c);

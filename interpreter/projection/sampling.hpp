@@ -17,6 +17,9 @@ struct SampleOptions {
   unsigned threads = 1;
   bool closed_loop = false;
   bool progress = false;  // a progress line on stderr (on a terminal)
+  // Draw each sample's initial state from the independent priors instead of
+  // from `init` (plain projection without initial_belief; `init` may be empty).
+  bool draw_priors = false;
 };
 
 // A seed from the clock, for runs without --seed.

@@ -356,7 +356,19 @@ std::optional<Num> Engine::wake(T f, State s) {
 
 bool Engine::is_action(T t) const {
   if (!(t->is_atom() || t->is_compound())) return false;
-  return d_.is_builtin_action(t->name, t->arity) || d_.action(t->name, t->arity);
+  switch (t->op) {
+    case Op::Send:
+    case Op::Reply:
+    case Op::TUpdate:
+    case Op::TossHead:
+    case Op::TossTail:
+    case Op::SetF:
+    case Op::ClipF:
+    case Op::AssignF:
+      return true;
+    default:
+      return d_.action(t->name, t->arity) != nullptr;
+  }
 }
 
 T Engine::ground_action(T a, State s) {
@@ -729,6 +741,31 @@ std::vector<std::pair<Num, State>> Engine::initial_states() {
     if (!merged) out.push_back({w, s});
   }
   return out;
+}
+
+}  // namespace pg::semantics
+
+namespace pg::semantics {
+
+State Engine::sample_initial_state(const std::function<double()>& u01) {
+  State s0 = make_state(d_, Num(0), {});
+  std::vector<std::pair<T, T>> kv;
+  for (auto& in : d_.inits) {
+    double total = 0;
+    for (auto& [w, v] : in.dist) total += w.to_double();
+    double r = u01() * total;
+    T pick = in.dist.back().second;
+    for (auto& [w, v] : in.dist) {
+      if (w.is_zero()) continue;
+      if (r < w.to_double()) {
+        pick = v;
+        break;
+      }
+      r -= w.to_double();
+    }
+    kv.push_back({fluent_key(in.fluent, s0, nullptr), value_at(pick, s0, nullptr)});
+  }
+  return make_state(d_, Num(0), kv);
 }
 
 }  // namespace pg::semantics

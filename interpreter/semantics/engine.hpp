@@ -2,6 +2,7 @@
 // Poss, action effects, exact wake times and the scheduler's turn(δ, s).
 // One Engine per thread (it keeps caches of expansions).
 #pragma once
+#include <functional>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -86,6 +87,10 @@ class Engine {
 
   // Initial state from the `initially` clauses: every combination, weighted.
   std::vector<std::pair<Num, State>> initial_states();
+  // One initial state drawn from the independent `initially` priors, with
+  // `u01` giving uniform numbers in [0,1) (for sampling without enumerating
+  // the product of the priors).
+  State sample_initial_state(const std::function<double()>& u01);
 
   [[noreturn]] void fail(T at, const std::string& msg) const;
 

@@ -3,6 +3,7 @@
 #include "support/flat_set.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <deque>
 #include <mutex>
 #include <unordered_set>
@@ -18,10 +19,15 @@ struct Eq {
   }
 };
 
-struct Table {
+constexpr size_t kShards = 32;
+struct Shard {
   std::mutex m;
   support::FlatSet<const StateNode*> set;
   std::deque<StateNode> nodes;
+};
+struct Table {
+  Shard shards[kShards];
+  std::atomic<uint32_t> next_id{0};
 };
 Table& table() {
   static Table* t = new Table;  // never destroyed: states live until exit
@@ -34,14 +40,15 @@ State intern(StateNode&& n) {
   for (auto& [k, v] : n.kv) n.hash = mix(mix(n.hash, k->id), v->id);
   n.hash = support::fmix64(n.hash);
   Table& tb = table();
-  std::unique_lock<std::mutex> lock(tb.m, std::defer_lock);
+  Shard& sh = tb.shards[n.hash >> 59];
+  std::unique_lock<std::mutex> lock(sh.m, std::defer_lock);
   if (g_lock) lock.lock();
   Eq eq;
-  if (const StateNode* f = tb.set.find(n.hash, [&](const StateNode* x) { return eq(x, &n); })) return f;
-  tb.nodes.push_back(std::move(n));
-  StateNode& stored = tb.nodes.back();
-  stored.id = static_cast<uint32_t>(tb.nodes.size());
-  tb.set.insert(stored.hash, &stored);
+  if (const StateNode* f = sh.set.find(n.hash, [&](const StateNode* x) { return eq(x, &n); })) return f;
+  sh.nodes.push_back(std::move(n));
+  StateNode& stored = sh.nodes.back();
+  stored.id = tb.next_id.fetch_add(1, std::memory_order_relaxed) + 1;
+  sh.set.insert(stored.hash, &stored);
   return &stored;
 }
 
@@ -86,7 +93,7 @@ State with_updates(const domain::Domain& d, State s, const std::vector<std::pair
   return make_state(d, s->start, std::move(kv));
 }
 
-size_t interned_states() { return table().nodes.size(); }
+size_t interned_states() { return table().next_id.load(); }
 void enable_thread_safety() { g_lock = true; }
 
 }  // namespace pg::semantics
