@@ -96,10 +96,19 @@ Op classify(Kind kind, Sym name, size_t arity);
 T intern(Kind kind, Sym name, const Num* num, std::span<const T> args) {
   Table& tb = table();
   Key k{kind, name, num, args, key_hash(kind, name, num, args)};
+  auto match = [&](const Node* n) { return node_matches(n, k); };
+  // With threads, each thread first asks its own cache of terms it has seen
+  // (no lock: terms are immutable and never freed).
+  thread_local support::FlatSet<const Node*> seen;
+  if (g_threads)
+    if (const Node* found = seen.find(k.hash, match)) return found;
   Shard& sh = tb.shards[k.hash >> 58];
   std::unique_lock<std::mutex> lock(sh.m, std::defer_lock);
   if (g_threads) lock.lock();
-  if (const Node* found = sh.set.find(k.hash, [&](const Node* n) { return node_matches(n, k); })) return found;
+  if (const Node* found = sh.set.find(k.hash, match)) {
+    if (g_threads) seen.insert(k.hash, found);
+    return found;
+  }
   Node& n = sh.nodes.emplace_back();
   n.kind = kind;
   n.name = name;
@@ -122,6 +131,7 @@ T intern(Kind kind, Sym name, const Num* num, std::span<const T> args) {
   }
   n.op = classify(kind, name, args.size());
   sh.set.insert(n.hash, &n);
+  if (g_threads) seen.insert(n.hash, &n);
   return &n;
 }
 
@@ -173,6 +183,7 @@ const Names& names() {
     r.btest = sym("btest");
     r.some = sym("some");
     r.all = sym("all");
+    r.withpol = sym("withPol");
     return r;
   }();
   static bool terms_done = false;

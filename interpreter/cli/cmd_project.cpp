@@ -95,6 +95,24 @@ int cmd_project(const std::vector<std::string>& args) {
   }
   print_diags(diags);  // warnings
 
+  bool tty = isatty(2) != 0;
+  bool progress_shown = false;
+  lim.on_progress = [&](const support::Num& t, uint64_t live, double secs) {
+    if (tty) {
+      std::cerr << fmt::format("\rprojecting: model time {}, {} live configurations, {:.0f} s   ", t.to_string(), live, secs);
+      progress_shown = true;
+    } else if (secs > 10 && !progress_shown) {
+      progress_shown = true;
+      std::cerr << "pgolog project: note: still projecting after 10 s (model time " << t.to_string()
+                << "); a loop that can run forever needs --horizon T or --max-steps N\n";
+    }
+  };
+  if (!lim.horizon && !lim.max_steps && tty)
+    lim.on_progress = [&, inner = lim.on_progress](const support::Num& t, uint64_t live, double secs) {
+      inner(t, live, secs);
+      if (secs > 10 && secs < 12.5)
+        std::cerr << "\npgolog project: note: a loop that can run forever needs --horizon T or --max-steps N (Ctrl-C stops)\n";
+    };
   semantics::Engine e(d);
   try {
     bool draw_priors = vm.count("samples") && !closed && d.initial_beliefs.empty() && !vm.count("traces");
@@ -132,6 +150,7 @@ int cmd_project(const std::vector<std::string>& args) {
       }
     }
     r.program = main;
+    if (progress_shown && tty) std::cerr << "\r" << std::string(78, ' ') << "\r";
     if (format == "json")
       print_json(r, exact, vm.count("stats") > 0);
     else

@@ -109,7 +109,7 @@ RunResult<W> run_sim(semantics::Engine& e, belief::Updater<W>& u, belief::Belief
                      T truth_ll, T prog, const RunOptions& opt, const EventSink& sink) {
   projection::ClosedStepper<W> st(e, u);
   RunResult<W> res;
-  Config c{ast::compound("withPol", {truth_ll, prog}), truth_state, b0, 0};
+  Config c{ast::compound(ast::names().withpol, {truth_ll, prog}), truth_state, b0, 0};
   std::mt19937_64 g(projection::mix_seed(opt.seed, 0));
   auto wall0 = std::chrono::steady_clock::now();
   Num t0 = truth_state->start;
@@ -151,7 +151,7 @@ RunResult<W> run_sim(semantics::Engine& e, belief::Updater<W>& u, belief::Belief
             if (tick < t) {
               t = tick;
               next.s = semantics::with_start(r.at.s, t);
-              next.aux = u.act(static_cast<belief::Belief<W>>(c.aux), ast::compound("tUpdate", {ast::number(t)}), t);
+              next.aux = u.act(static_cast<belief::Belief<W>>(c.aux), ast::compound(ast::names().tupdate, {ast::number(t)}), t);
             }
           }
           if (opt.horizon && *opt.horizon < t) {
@@ -442,7 +442,7 @@ RunResult<W> run_env(semantics::Engine& e, belief::Updater<W>& u, belief::Belief
           return res;
         }
         s = semantics::with_start(s, t);
-        b = u.act(b, ast::compound("tUpdate", {ast::number(t)}), t);
+        b = u.act(b, ast::compound(ast::names().tupdate, {ast::number(t)}), t);
         continue;
       }
       if (got < 0) {
@@ -475,7 +475,7 @@ RunResult<W> run_env(semantics::Engine& e, belief::Updater<W>& u, belief::Belief
               return res;
             }
             s = semantics::with_start(s, t);
-            b = u.act(b, ast::compound("tUpdate", {ast::number(t)}), t);
+            b = u.act(b, ast::compound(ast::names().tupdate, {ast::number(t)}), t);
             continue;
           } else {
             continue;  // --realtime: the wall clock rules

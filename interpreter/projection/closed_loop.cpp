@@ -16,7 +16,7 @@ Resolution ClosedStepper<W>::resolve(const Config& c) {
   using Node = belief::BeliefNode<W>;
   const Node* b = static_cast<const Node*>(c.aux);
   T prog = c.prog;
-  if (prog->op != ast::Op::WithPol) prog = ast::compound("withPol", {ast::names().t_nil, prog});
+  if (prog->op != ast::Op::WithPol) prog = ast::compound(ast::names().withpol, {ast::names().t_nil, prog});
   T world = prog->arg(0), ctrl = prog->arg(1);
   State s = c.s;
   belief::View<W> view(u_, b);
@@ -26,7 +26,7 @@ Resolution ClosedStepper<W>::resolve(const Config& c) {
     const semantics::BeliefView* v;
     ~Restore() { e.set_belief(v); }
   } restore{e_, saved};
-  auto pack = [&](T w, T k) { return ast::compound("withPol", {w, k}); };
+  auto pack = [&](T w, T k) { return ast::compound(ast::names().withpol, {w, k}); };
   size_t silent = 0;
   for (;;) {
     if (++silent > 1000000) {
@@ -102,7 +102,7 @@ Resolution ClosedStepper<W>::resolve(const Config& c) {
     r.kind = Resolution::Jump;
     r.time = *wake;
     r.at.s = semantics::with_start(s, *wake);
-    r.at.aux = u_.act(b, ast::compound("tUpdate", {ast::number(*wake)}), *wake);
+    r.at.aux = u_.act(b, ast::compound(ast::names().tupdate, {ast::number(*wake)}), *wake);
     return r;
   }
 }
@@ -110,7 +110,7 @@ Resolution ClosedStepper<W>::resolve(const Config& c) {
 template <class W>
 std::vector<Start> closed_loop_starts(belief::Updater<W>& u, const std::vector<std::pair<Num, State>>& init, T prog) {
   auto b0 = u.initial(init);
-  if (prog->op != ast::Op::WithPol) prog = ast::compound("withPol", {ast::atom(ast::names().kernel), prog});
+  if (prog->op != ast::Op::WithPol) prog = ast::compound(ast::names().withpol, {ast::atom(ast::names().kernel), prog});
   std::vector<Start> starts;
   for (auto& [w, s] : init) starts.push_back(Start{w, Config{prog, s, b0, 0}});
   return starts;
@@ -137,7 +137,7 @@ Report project_from_belief(semantics::Engine& e, belief::Updater<W>& u, belief::
                            const Limits& lim, const std::vector<QuerySpec>& qs, bool exact) {
   std::vector<Start> starts;
   for (auto& en : b->entries)
-    starts.push_back(Start{support::to_num(en.w), Config{ast::compound("withPol", {en.ll, prog}), en.s, closed ? b : nullptr, 0}});
+    starts.push_back(Start{support::to_num(en.w), Config{ast::compound(ast::names().withpol, {en.ll, prog}), en.s, closed ? b : nullptr, 0}});
   std::vector<std::unique_ptr<belief::View<W>>> views;
   auto bel = [&](const void* aux) -> const semantics::BeliefView* {
     if (!aux) return nullptr;

@@ -72,7 +72,16 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
   std::unordered_map<Config, int, ConfigHash> index;
   std::vector<int> order, stack;
   try {
+    auto last_report = t0;
+    uint64_t tick = 0;
     while (!agenda.empty()) {
+      if (lim.on_progress && (++tick & 255) == 0) {
+        auto now = std::chrono::steady_clock::now();
+        if (now - last_report > std::chrono::seconds(2)) {
+          last_report = now;
+          lim.on_progress(agenda.begin()->first, live_agenda, std::chrono::duration<double>(now - t0).count());
+        }
+      }
       auto first = agenda.begin();
       Bucket bucket = std::move(first->second);
       agenda.erase(first);
@@ -336,7 +345,7 @@ std::vector<Trace> most_probable_runs(Stepper& st, const std::vector<Start>& sta
             finish(it, "cut", r.at.s);
             break;
           }
-          T tu = ast::compound("tUpdate", {ast::number(r.time)});
+          T tu = ast::compound(ast::names().tupdate, {ast::number(r.time)});
           auto p = std::make_shared<const Path>(Path{it.path, TraceStep{r.time, tu}});
           pq.push(Item{it.p, it.q, r.at, p, it.start, it.steps, seq++});
           break;

@@ -78,6 +78,9 @@ struct Limits {
   std::optional<Num> horizon;
   std::optional<uint64_t> max_steps;
   std::optional<uint64_t> max_configs;
+  // Called about every two seconds of a long exact projection with the model
+  // time reached, the live configurations and the seconds so far.
+  std::function<void(const Num& model_time, uint64_t live, double seconds)> on_progress;
 };
 
 // Finds a source location inside a program to name in a "no progress" error.

@@ -40,15 +40,23 @@ State intern(StateNode&& n) {
   for (auto& [k, v] : n.kv) n.hash = mix(mix(n.hash, k->id), v->id);
   n.hash = support::fmix64(n.hash);
   Table& tb = table();
+  Eq eq;
+  auto match = [&](const StateNode* x) { return eq(x, &n); };
+  thread_local support::FlatSet<const StateNode*> seen;  // lock-free first look (threads)
+  if (g_lock)
+    if (const StateNode* f = seen.find(n.hash, match)) return f;
   Shard& sh = tb.shards[n.hash >> 59];
   std::unique_lock<std::mutex> lock(sh.m, std::defer_lock);
   if (g_lock) lock.lock();
-  Eq eq;
-  if (const StateNode* f = sh.set.find(n.hash, [&](const StateNode* x) { return eq(x, &n); })) return f;
+  if (const StateNode* f = sh.set.find(n.hash, match)) {
+    if (g_lock) seen.insert(n.hash, f);
+    return f;
+  }
   sh.nodes.push_back(std::move(n));
   StateNode& stored = sh.nodes.back();
   stored.id = tb.next_id.fetch_add(1, std::memory_order_relaxed) + 1;
   sh.set.insert(stored.hash, &stored);
+  if (g_lock) seen.insert(stored.hash, &stored);
   return &stored;
 }
 
