@@ -45,7 +45,7 @@ def query(doc, name):
 
 
 def coin_file(tmp, n):
-    src = open(os.path.join(HERE, "coin.pg")).read().replace("start < n", f"start < {n}")
+    src = open(os.path.join(HERE, "coin.pg")).read().replace("start < 1000", f"start < {n}")
     path = os.path.join(tmp, f"coin_{n}.pg")
     open(path, "w").write(src)
     return path
@@ -169,7 +169,7 @@ def main():
     per = []
     for n in ([100, 1000] if a.quick else [1000, 10000]):
         path = os.path.join(HERE, f".inspect_{n}.pg")
-        open(path, "w").write(base.replace("inspections < n", f"inspections < {n}"))
+        open(path, "w").write(base.replace("inspections < 1000", f"inspections < {n}"))
         out, dt, e = run(exe, ["run", path, "--main", "longInspect", "--seed", "1", "--truth", "fl=false",
                                "--format", "json"])
         os.remove(path)

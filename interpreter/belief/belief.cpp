@@ -22,6 +22,35 @@ bool Updater<W>::Eq::operator()(const BeliefNode<W>* a, const BeliefNode<W>* b) 
 }
 
 template <class W>
+double Updater<W>::next_uniform() {
+  uint64_t z = (rng_state_ += 0x9e3779b97f4a7c15ull);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  z ^= z >> 31;
+  return static_cast<double>(z >> 11) * (1.0 / 9007199254740992.0);
+}
+
+template <class W>
+std::vector<Entry<W>> Updater<W>::resample(std::vector<Entry<W>> es) {
+  // Systematic resampling of particles_ particles from the merged entries.
+  double total = 0;
+  for (auto& e : es) total += support::to_double(e.w);
+  double step = total / static_cast<double>(particles_);
+  double u = next_uniform() * step, acc = 0;
+  std::vector<Entry<W>> out;
+  for (auto& e : es) {
+    acc += support::to_double(e.w);
+    size_t k = 0;
+    while (u < acc && k < particles_) {
+      ++k;
+      u += step;
+    }
+    if (k) out.push_back(Entry<W>{e.s, e.ll, support::weight_from<W>(Num(static_cast<int64_t>(k)))});
+  }
+  return out;
+}
+
+template <class W>
 Belief<W> Updater<W>::make(std::vector<Entry<W>> es) {
   std::sort(es.begin(), es.end(), [](const Entry<W>& a, const Entry<W>& b) {
     if (a.s->id != b.s->id) return a.s->id < b.s->id;
@@ -39,6 +68,11 @@ Belief<W> Updater<W>::make(std::vector<Entry<W>> es) {
     total += e.w;
   }
   if (n.entries.empty()) return nullptr;
+  if (particles_ && n.entries.size() > particles_) {
+    n.entries = resample(std::move(n.entries));
+    total = W{};
+    for (auto& e : n.entries) total += e.w;
+  }
   size_t h = 1469598103934665603ull;
   for (auto& e : n.entries) {
     e.w /= total;
@@ -162,6 +196,17 @@ std::optional<Belief<W>> Updater<W>::observe(Belief<W> b, T reply, const Num& t)
     }
   }
   e_.set_belief(saved);
+  if (particles_) {
+    W kept{};
+    for (auto& en : out) kept += en.w;
+    double frac = support::to_double(kept);  // a's weights sum to 1
+    double eff = frac * static_cast<double>(std::min(particles_, a->entries.size() * particles_));
+    if (!out.empty() && eff < static_cast<double>(particles_) / 10)
+      warnings_.push_back("particle filter degenerating at t=" + t.to_string() + ": " + ast::show(reply) +
+                          " was predicted by a fraction " + Num::inexact(frac).to_string() +
+                          " of the particles (about " + std::to_string(static_cast<long long>(eff)) + " of " +
+                          std::to_string(particles_) + "); consider more --particles");
+  }
   Belief<W> r = make(std::move(out));
   obs_cache_.emplace(key, r);
   if (!r) return std::nullopt;

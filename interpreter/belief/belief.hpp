@@ -63,11 +63,27 @@ class Updater {
 
   // Builds an interned belief from raw (unnormalised, unmerged) entries; nullptr if empty.
   Belief<W> make(std::vector<Entry<W>> entries);
+
+  // Particle mode (run --particles N): whenever a belief has more than N
+  // configurations it is resampled (systematic resampling) to at most N
+  // particles, weights count/N. Observations that keep few particles are
+  // reported in warnings().
+  void set_particles(size_t n, uint64_t seed) {
+    particles_ = n;
+    rng_state_ = seed * 0x9e3779b97f4a7c15ull + 1;
+  }
+  size_t particles() const { return particles_; }
+  std::vector<std::string> take_warnings() { return std::move(warnings_); }
   semantics::Engine& engine() { return e_; }
 
  private:
   void advance_entry(const Entry<W>& en, const Num& t, std::vector<Entry<W>>& out);
   semantics::Engine& e_;
+  size_t particles_ = 0;
+  uint64_t rng_state_ = 1;
+  std::vector<std::string> warnings_;
+  double next_uniform();
+  std::vector<Entry<W>> resample(std::vector<Entry<W>> es);
   struct Hash {
     size_t operator()(const BeliefNode<W>* b) const { return b->hash; }
   };

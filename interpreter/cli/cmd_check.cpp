@@ -13,16 +13,21 @@ int cmd_check(const std::vector<std::string>& args) {
   int rc = parse_options("check", "FILE... [--main NAME]\n\nParse and statically check a domain; prints nothing and exits 0 when clean.", opts, pos, args, vm);
   if (rc >= 0) return rc;
   if (!vm.count("file")) return usage_error("check", "no input file");
-  domain::Domain d;
-  support::Diagnostics diags;
-  load_domain(vm["file"].as<std::vector<std::string>>(), d, diags);
-  if (!diags.has_errors()) {
-    check::CheckOptions co;
-    co.main = vm["main"].as<std::string>();
-    check::check_domain(d, diags, co);
+  // Each file is a domain of its own (a domain split over files uses include/1).
+  bool failed = false;
+  for (auto& f : vm["file"].as<std::vector<std::string>>()) {
+    domain::Domain d;
+    support::Diagnostics diags;
+    load_domain({f}, d, diags);
+    if (!diags.has_errors()) {
+      check::CheckOptions co;
+      co.main = vm["main"].as<std::string>();
+      check::check_domain(d, diags, co);
+    }
+    print_diags(diags);
+    failed = failed || diags.has_errors();
   }
-  print_diags(diags);
-  return diags.has_errors() ? kFail : kOk;
+  return failed ? kFail : kOk;
 }
 
 }  // namespace pg::cli

@@ -151,43 +151,51 @@ int cmd_project(const std::vector<std::string>& args) {
     }
     r.program = main;
     if (progress_shown && tty) std::cerr << "\r" << std::string(78, ' ') << "\r";
-    if (format == "json")
-      print_json(r, exact, vm.count("stats") > 0);
-    else
-      print_text(r, file, draw_priors ? 0 : init.size(), exact, vm.count("stats") > 0);
+    std::vector<projection::Trace> traces;
     if (vm.count("traces")) {
-      projection::PlainStepper st(e);
-      std::vector<projection::Start> starts;
-      for (auto& [w, s] : init) starts.push_back({w, projection::Config{prog, s, nullptr, 0}});
       std::string err;
       support::Loc eloc;
+      size_t k = vm["traces"].as<size_t>();
       if (closed) {
-        std::cerr << "pgolog project: note: --traces is not available for closed-loop projection yet\n";
+        belief::Updater<double> u(e);
+        projection::ClosedStepper<double> st(e, u);
+        auto starts = projection::closed_loop_starts(u, init, prog);
+        traces = projection::most_probable_runs(st, starts, lim, k, exact, err, eloc);
       } else {
-        auto traces = projection::most_probable_runs(st, starts, lim, vm["traces"].as<size_t>(), exact, err, eloc);
-        if (!err.empty()) throw semantics::RuntimeError{eloc, err};
-        if (format == "json") {
-          nlohmann::ordered_json arr = nlohmann::ordered_json::array();
-          for (auto& t : traces) {
-            nlohmann::ordered_json x;
-            x["probability"] = support::json_round(t.p);
-            if (exact) x["exact"] = t.exact;
-            x["status"] = t.status;
-            x["initial"] = t.start_index;
-            nlohmann::ordered_json steps = nlohmann::ordered_json::array();
-            for (auto& s : t.steps) steps.push_back({{"t", support::json_round(s.time.to_double())}, {"action", ast::show(s.action)}});
-            x["actions"] = steps;
-            arr.push_back(x);
-          }
-          std::cout << nlohmann::ordered_json({{"traces", arr}}).dump() << "\n";
-        } else {
-          std::cout << "most probable runs\n";
-          size_t i = 0;
-          for (auto& t : traces) {
-            std::cout << fmt::format("  #{} p={}{} {} (initial situation {})\n", ++i, support::fmt_num(t.p),
-                                     exact ? " (" + t.exact + ")" : "", t.status, t.start_index + 1);
-            for (auto& s : t.steps) std::cout << fmt::format("      t={:<8} {}\n", s.time.to_string(), ast::show(s.action));
-          }
+        projection::PlainStepper st(e);
+        std::vector<projection::Start> starts;
+        for (auto& [w, s] : init) starts.push_back({w, projection::Config{prog, s, nullptr, 0}});
+        traces = projection::most_probable_runs(st, starts, lim, k, exact, err, eloc);
+      }
+      if (!err.empty()) throw semantics::RuntimeError{eloc, err};
+    }
+    auto time_json = [](const support::Num& t) -> nlohmann::ordered_json {
+      if (t.exact() && t.is_integer()) return t.num();
+      return support::json_round(t.to_double());
+    };
+    if (format == "json") {
+      nlohmann::ordered_json arr = nlohmann::ordered_json::array();
+      for (auto& t : traces) {
+        nlohmann::ordered_json x;
+        x["probability"] = support::json_round(t.p);
+        if (exact) x["exact"] = t.exact;
+        x["status"] = t.status;
+        x["initial"] = t.start_index + 1;
+        nlohmann::ordered_json steps = nlohmann::ordered_json::array();
+        for (auto& s : t.steps) steps.push_back({{"t", time_json(s.time)}, {"action", ast::show(s.action)}});
+        x["actions"] = steps;
+        arr.push_back(x);
+      }
+      print_json(r, exact, vm.count("stats") > 0, vm.count("traces") ? &arr : nullptr);
+    } else {
+      print_text(r, file, draw_priors ? 0 : init.size(), exact, vm.count("stats") > 0);
+      if (vm.count("traces")) {
+        std::cout << "most probable runs\n";
+        size_t i = 0;
+        for (auto& t : traces) {
+          std::cout << fmt::format("  #{} p={}{} {} (initial situation {})\n", ++i, support::fmt_num(t.p),
+                                   exact ? " (" + t.exact + ")" : "", t.status, t.start_index + 1);
+          for (auto& s : t.steps) std::cout << fmt::format("      t={:<8} {}\n", s.time.to_string(), ast::show(s.action));
         }
       }
     }

@@ -40,8 +40,13 @@ int do_run(semantics::Engine& e, const std::vector<std::pair<support::Num, seman
            const std::string& file, const std::string& main) {
   const domain::Domain& d = e.domain();
   belief::Updater<W> u(e);
+  if (ro.particles) u.set_particles(ro.particles, projection::mix_seed(ro.seed, 2));
   auto b0 = u.initial(init);
   RunPrinter pr(d, json, !ro.watch.empty());
+  auto sink = [&](const online::Event& ev) {
+    pr.event(ev);
+    for (auto& w : u.take_warnings()) std::cerr << "pgolog run: warning: " << w << "\n";
+  };
   if (ro.env_command.empty()) {
     // The true initial situation: drawn from the prior, or the one --truth fixes.
     std::mt19937_64 g(projection::mix_seed(ro.seed, 1));
@@ -79,8 +84,7 @@ int do_run(semantics::Engine& e, const std::vector<std::pair<support::Num, seman
       }
     }
     pr.start(main, file, "sim", ro.seed, s0);
-    auto res = online::run_sim<W>(e, u, b0, s0, ast::atom(ast::names().kernel), prog, ro,
-                                  [&](const online::Event& ev) { pr.event(ev); });
+    auto res = online::run_sim<W>(e, u, b0, s0, ast::atom(ast::names().kernel), prog, ro, sink);
     if (res.status == "error") {
       support::Diagnostics ds;
       ds.error(res.loc, res.message);
@@ -90,7 +94,7 @@ int do_run(semantics::Engine& e, const std::vector<std::pair<support::Num, seman
     return kOk;
   }
   pr.start(main, file, "env", ro.seed, nullptr);
-  auto res = online::run_env<W>(e, u, b0, init.front().second, prog, ro, [&](const online::Event& ev) { pr.event(ev); });
+  auto res = online::run_env<W>(e, u, b0, init.front().second, prog, ro, sink);
   if (res.status == "error") {
     support::Diagnostics ds;
     ds.error(res.loc, res.message);
@@ -116,6 +120,7 @@ int cmd_run(const std::vector<std::string>& args) {
       ("horizon", po::value<std::string>(), "end the run with status cut once time would pass T")
       ("max-steps", po::value<uint64_t>(), "end the run with status cut after N transitions")
       ("watch", po::value<std::vector<std::string>>(), "print bel(FORMULA) after every event; repeatable")
+      ("particles", po::value<size_t>(), "keep the belief state as at most N weighted particles (resampled) instead of exactly")
       ("exact", "exact rational belief weights (fractions in the trace)")
       ("format", po::value<std::string>()->default_value("text"), "output format: text (a human trace) or json (JSON Lines)")
       ("file", po::value<std::string>(), "input file");
@@ -145,6 +150,11 @@ int cmd_run(const std::vector<std::string>& args) {
     ro.horizon = *h;
   }
   if (vm.count("max-steps")) ro.max_steps = vm["max-steps"].as<uint64_t>();
+  if (vm.count("particles")) {
+    ro.particles = vm["particles"].as<size_t>();
+    if (ro.particles == 0) return usage_error("run", "--particles needs N >= 1");
+    if (vm.count("exact")) return usage_error("run", "--particles and --exact exclude each other");
+  }
   if (vm.count("env")) ro.env_command = vm["env"].as<std::string>();
   if (vm.count("env") && vm.count("truth")) return usage_error("run", "--truth is for the simulated world, not --env");
   ro.seed = vm.count("seed") ? vm["seed"].as<uint64_t>() : projection::clock_seed();
@@ -165,7 +175,12 @@ int cmd_run(const std::vector<std::string>& args) {
   if (vm.count("watch"))
     for (auto& w : vm["watch"].as<std::vector<std::string>>()) {
       ast::T t;
-      if (parse_cli_term("watch", w, d, t, diags)) ro.watch.push_back({w, t});
+      if (!parse_cli_term("watch", w, d, t, diags)) continue;
+      if (!check::is_formula(d, t)) {
+        diags.error(ast::loc_of(t), "--watch needs a formula (its belief is printed), but '" + w + "' is not one");
+        continue;
+      }
+      ro.watch.push_back({w, t});
     }
   std::vector<std::pair<ast::T, ast::T>> truth;
   semantics::Engine e(d);

@@ -30,7 +30,7 @@ nlohmann::ordered_json stats_json(const projection::Stats& s, bool full) {
 
 }  // namespace
 
-void print_json(const Report& r, bool exact, bool full_stats) {
+void print_json(const Report& r, bool exact, bool full_stats, const nlohmann::ordered_json* traces) {
   nlohmann::ordered_json j;
   j["program"] = r.program;
   j["final"] = support::json_round(r.final);
@@ -60,6 +60,7 @@ void print_json(const Report& r, bool exact, bool full_stats) {
   }
   j["queries"] = qs;
   j["stats"] = stats_json(r.stats, full_stats);
+  if (traces) j["traces"] = *traces;
   std::cout << j.dump() << "\n";
 }
 

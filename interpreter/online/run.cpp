@@ -217,6 +217,7 @@ struct Child {
       return false;
     }
     if (pid == 0) {
+      setpgid(0, 0);  // its own process group: stopping it stops what sh started
       dup2(in[0], 0);
       dup2(out[1], 1);
       close(in[0]);
@@ -226,6 +227,7 @@ struct Child {
       execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
       _exit(127);
     }
+    setpgid(pid, pid);
     close(in[0]);
     close(out[1]);
     to = in[1];
@@ -288,27 +290,30 @@ struct Child {
     if (pid <= 0) return;
     if (to >= 0) close(to);
     to = -1;
-    for (int i = 0; i < 20; ++i) {
-      int st;
-      if (waitpid(pid, &st, WNOHANG) == pid) {
-        pid = -1;
-        break;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(25));
-    }
-    if (pid > 0) {
-      kill(pid, SIGTERM);
-      for (int i = 0; i < 40 && pid > 0; ++i) {
+    // The command runs in its own process group (pgid = pid): give it half a
+    // second to end after its input closes, then SIGTERM the group, then SIGKILL.
+    const pid_t group = pid;
+    bool reaped = false;
+    auto alive = [&] {
+      if (!reaped) {
         int st;
-        if (waitpid(pid, &st, WNOHANG) == pid) pid = -1;
-        else std::this_thread::sleep_for(std::chrono::milliseconds(25));
+        if (waitpid(pid, &st, WNOHANG) == pid) reaped = true;
       }
-      if (pid > 0) {
-        kill(pid, SIGKILL);
-        waitpid(pid, nullptr, 0);
-        pid = -1;
+      return kill(-group, 0) == 0;
+    };
+    auto wait_gone = [&](int ms) {
+      for (int i = 0; i < ms / 25; ++i) {
+        if (!alive()) return true;
+        std::this_thread::sleep_for(std::chrono::milliseconds(25));
       }
+      return !alive();
+    };
+    if (!wait_gone(500)) {
+      kill(-group, SIGTERM);
+      if (!wait_gone(1000)) kill(-group, SIGKILL);
     }
+    if (!reaped) waitpid(pid, nullptr, 0);
+    pid = -1;
     if (from >= 0) close(from);
     from = -1;
   }

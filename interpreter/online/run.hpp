@@ -29,6 +29,7 @@ struct RunOptions {
   std::optional<uint64_t> max_steps;
   std::vector<std::pair<std::string, T>> watch;  // (text as given, formula)
   std::string env_command;                       // non-empty: external environment
+  size_t particles = 0;                          // > 0: particle belief (--particles N)
 };
 
 // One observable event of a run.

@@ -33,7 +33,9 @@ std::pair<double, double> wilson(uint64_t k, uint64_t n) {
   double den = 1 + z * z / nn;
   double centre = (p + z * z / (2 * nn)) / den;
   double half = z * std::sqrt(p * (1 - p) / nn + z * z / (4 * nn * nn)) / den;
-  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+  double lo = k == 0 ? 0.0 : std::max(0.0, centre - half);
+  double hi = k == n ? 1.0 : std::min(1.0, centre + half);
+  return {lo, hi};
 }
 
 namespace {

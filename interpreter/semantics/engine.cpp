@@ -395,8 +395,8 @@ T Engine::ground_action(T a, State s) {
 
 bool Engine::poss(T g, State s) {
   switch (g->op) {
-    case Op::TUpdate:
-      return g->arg(0)->is_num() && g->arg(0)->num >= s->start;
+    case Op::TUpdate:  // moving time back is an error in apply(), not a block
+      return true;
     case Op::Send:
     case Op::Reply:
     case Op::TossHead:
@@ -590,7 +590,8 @@ Turn Engine::turn_rec(T p, State s, int depth) {
       switch (th.kind) {
         case TurnKind::Done:
           r.kind = TurnKind::Silent;
-          r.prog = rest;
+          // [X] is X (see seq): keeps remaining programs canonical so they merge.
+          r.prog = rest->op == Op::Cons && rest->arg(1)->op == Op::Nil ? rest->arg(0) : rest;
           if (h->op == Op::Print) r.printed = h;
           return r;
         case TurnKind::Silent:

@@ -202,10 +202,11 @@ TEST_CASE("engine: turn of sequences, if, while, let", "[semantics][turn]") {
   REQUIRE(w.ok());
   auto& e = w.eng();
   State s = w.s0();
-  // [nil, a]: the finished head is dropped: SILENT([a]).
+  // [nil, a]: the finished head is dropped: SILENT([a]), which pgolog writes
+  // as plain `a` ([X] and X have the same turns; docs/language.md).
   auto t = e.turn(term("[nil, a]"), s);
   REQUIRE(t.kind == TurnKind::Silent);
-  CHECK(t.prog == term("[a]"));
+  CHECK(t.prog == term("a"));
   // [a, b]: the head steps, the rest is kept: STEP{(1, [nil, b], ...)}.
   t = e.turn(term("[a, b]"), s);
   REQUIRE(t.kind == TurnKind::Step);
@@ -397,7 +398,9 @@ TEST_CASE("engine: tUpdate backwards is an error", "[semantics][effects]") {
   REQUIRE(w.ok());
   auto& e = w.eng();
   State s5 = w.s0(Num(5));
-  CHECK_FALSE(e.poss(term("tUpdate(3)"), s5));
+  // LANGUAGE.md §2: tUpdate(T) needs T >= start, "else error" - so it is
+  // possible (not a block) and applying it raises the error.
+  CHECK(e.poss(term("tUpdate(3)"), s5));
   CHECK(e.poss(term("tUpdate(5)"), s5));
   CHECK_THROWS_AS(e.apply(term("tUpdate(3)"), s5), RuntimeError);
   State s7 = e.apply(term("tUpdate(7)"), s5);
