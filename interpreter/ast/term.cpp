@@ -60,8 +60,8 @@ struct ArgArena {
   size_t used = 0, cap = 0;
   T* alloc(size_t n) {
     if (used + n > cap) {
-      cap = std::max<size_t>(n, 1 << 16);
-      blocks.push_back(std::make_unique<T[]>(cap));
+      cap = std::max<size_t>(n, 4096);
+      blocks.push_back(std::unique_ptr<T[]>(new T[cap]));  // no zeroing: every slot is written
       used = 0;
     }
     T* p = blocks.back().get() + used;
