@@ -20,7 +20,9 @@ if(PGOLOG_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-add_compile_options(-Wall -Wextra -Wpedantic -Wshadow)
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion)
+# GCC 12 reports a false -Wrestrict inside libstdc++ string code (GCC bug 105329).
+add_compile_options(-Wno-restrict)
 
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 find_package(nlohmann_json REQUIRED)

@@ -134,6 +134,17 @@ def main():
         v = query(doc, "allDetected")["value"]
         row("widgets exact", f"N={n}", s, doc["stats"]["transitions"] / max(s, 1e-9),
             err=f"P(all) {v:.6f} = 0.97^{n} {0.97 ** n:.6f}", note=f"{doc['stats']['configurations']} configs")
+    # exact with threads: one initial situation per task, 1 vs 2 threads.
+    n = 6 if a.quick else 9
+    path = widgets_file(tmp, n)
+    d1, _, e1 = project(exe, path, ["--threads", "1"])
+    d2, _, e2 = project(exe, path, ["--threads", "2"])
+    if not (e1 or e2):
+        same = [q["value"] for q in d1["queries"]] == [q["value"] for q in d2["queries"]]
+        row("widgets exact --threads", f"N={n}", d1["stats"]["seconds"],
+            d1["stats"]["transitions"] / max(d1["stats"]["seconds"], 1e-9), t1=d1["stats"]["seconds"],
+            t2=d2["stats"]["seconds"], err="identical" if same else "DIFFERENT",
+            note=f"speed-up {d1['stats']['seconds'] / max(d2['stats']['seconds'], 1e-9):.2f}x")
     n = 12 if a.quick else 20
     path = widgets_file(tmp, n)
     doc, dt, e = project(exe, path, ["--max-configs", "2000000"], timeout=900)

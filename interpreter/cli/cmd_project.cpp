@@ -31,7 +31,7 @@ int cmd_project(const std::vector<std::string>& args) {
       ("exact", "exact rational arithmetic; probabilities also printed as fractions")
       ("samples", po::value<uint64_t>(), "Monte Carlo projection with N sampled runs (95% intervals)")
       ("seed", po::value<uint64_t>(), "random seed for --samples (default: from the clock; always printed)")
-      ("threads", po::value<unsigned>()->default_value(1), "worker threads for --samples")
+      ("threads", po::value<unsigned>()->default_value(1), "worker threads: for --samples, or for exact projection one initial situation per task (same result for any K)")
       ("traces", po::value<size_t>(), "also print the K most probable runs, action by action")
       ("max-configs", po::value<uint64_t>(), "stop with an error once N configurations are live")
       ("no-merge", "enumerate runs without merging equal configurations (the naive method)")
@@ -130,6 +130,10 @@ int cmd_project(const std::vector<std::string>& args) {
       so.progress = isatty(2) != 0;
       so.draw_priors = draw_priors;
       r = projection::project_sampled(d, init, prog, lim, qs, so);
+    } else if (!vm["threads"].defaulted() && !vm.count("no-merge")) {
+      unsigned k = vm["threads"].as<unsigned>();
+      r = exact ? projection::project_exact_threads<support::Rational>(d, init, prog, closed, lim, qs, k, true)
+                : projection::project_exact_threads<double>(d, init, prog, closed, lim, qs, k, false);
     } else if (closed) {
       r = exact ? projection::project_closed_loop<support::Rational>(e, init, prog, lim, qs, vm.count("no-merge") > 0, true)
                 : projection::project_closed_loop<double>(e, init, prog, lim, qs, vm.count("no-merge") > 0, false);

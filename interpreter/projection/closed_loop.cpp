@@ -1,5 +1,9 @@
 #include "projection/closed_loop.hpp"
 
+#include <atomic>
+#include <chrono>
+#include <mutex>
+#include <thread>
 #include <unordered_set>
 
 #include "ast/printer.hpp"
@@ -160,6 +164,73 @@ template Report project_from_belief<double>(semantics::Engine&, belief::Updater<
                                             bool, const Limits&, const std::vector<QuerySpec>&, bool);
 template Report project_from_belief<Rational>(semantics::Engine&, belief::Updater<Rational>&, belief::Belief<Rational>,
                                               T, bool, const Limits&, const std::vector<QuerySpec>&, bool);
+
+template <class W>
+Report project_exact_threads(const domain::Domain& d, const std::vector<std::pair<Num, State>>& init, T prog,
+                             bool closed, const Limits& lim, const std::vector<QuerySpec>& qs, unsigned threads,
+                             bool exact) {
+  auto t0 = std::chrono::steady_clock::now();
+  if (threads > 1) {
+    ast::enable_thread_safety();
+    semantics::enable_thread_safety();
+  }
+  std::vector<Sums<W>> parts(init.size());
+  std::atomic<size_t> next{0};
+  std::mutex em;
+  std::optional<RuntimeError> error;
+  size_t error_index = SIZE_MAX;
+  Limits l = lim;
+  l.on_progress = nullptr;
+  auto work = [&] {
+    semantics::Engine e(d);
+    belief::Updater<W> u(e);
+    for (;;) {
+      size_t i = next.fetch_add(1);
+      if (i >= init.size()) return;
+      try {
+        Outcome<W> o;
+        std::vector<std::unique_ptr<belief::View<W>>> views;
+        std::function<const semantics::BeliefView*(const void*)> bel;
+        if (closed) {
+          ClosedStepper<W> st(e, u);
+          auto all = closed_loop_starts(u, init, prog);  // the controller's prior is the whole initial belief
+          std::vector<Start> one{all[i]};
+          o = project_exact<W>(st, one, l);
+          bel = [&](const void* aux) -> const semantics::BeliefView* {
+            views.push_back(std::make_unique<belief::View<W>>(u, static_cast<belief::Belief<W>>(aux)));
+            return views.back().get();
+          };
+        } else {
+          PlainStepper st(e);
+          std::vector<Start> one{Start{init[i].first, Config{prog, init[i].second, nullptr, 0}}};
+          o = project_exact<W>(st, one, l);
+        }
+        if (o.error) throw RuntimeError{o.error_loc, o.error_message};
+        parts[i] = query_sums<W>(e, o, qs, bel);
+      } catch (const RuntimeError& ex) {
+        std::lock_guard<std::mutex> g(em);
+        if (i < error_index) {
+          error = ex;
+          error_index = i;
+        }
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned k = 1; k < threads; ++k) pool.emplace_back(work);
+  work();
+  for (auto& th : pool) th.join();
+  if (error) throw *error;
+  Report r = report_from_sums<W>(d, parts, qs, exact);
+  r.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.stats.peak_rss_kb = peak_rss_kb();
+  return r;
+}
+
+template Report project_exact_threads<double>(const domain::Domain&, const std::vector<std::pair<Num, State>>&, T, bool,
+                                              const Limits&, const std::vector<QuerySpec>&, unsigned, bool);
+template Report project_exact_threads<Rational>(const domain::Domain&, const std::vector<std::pair<Num, State>>&, T,
+                                                bool, const Limits&, const std::vector<QuerySpec>&, unsigned, bool);
 
 template class ClosedStepper<double>;
 template class ClosedStepper<Rational>;

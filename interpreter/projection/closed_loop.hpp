@@ -48,3 +48,16 @@ Report project_from_belief(semantics::Engine& e, belief::Updater<W>& u, belief::
                            bool closed, const Limits& lim, const std::vector<QuerySpec>& qs, bool exact);
 
 }  // namespace pg::projection
+
+namespace pg::projection {
+
+// Exact projection with `threads` workers, one initial situation at a time
+// (configurations of different initial situations are not merged with each
+// other). The parts are added in the order of the initial situations, so the
+// result is the same bit for bit for any number of threads.
+template <class W>
+Report project_exact_threads(const domain::Domain& d, const std::vector<std::pair<Num, State>>& init, T prog,
+                             bool closed, const Limits& lim, const std::vector<QuerySpec>& qs, unsigned threads,
+                             bool exact);
+
+}  // namespace pg::projection

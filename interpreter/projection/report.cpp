@@ -8,44 +8,73 @@ namespace pg::projection {
 using support::Rational;
 
 template <class W>
-Report make_report(semantics::Engine& e, const Outcome<W>& o, const std::vector<QuerySpec>& qs, bool exact,
+Sums<W> query_sums(semantics::Engine& e, const Outcome<W>& o, const std::vector<QuerySpec>& qs,
                    const std::function<const semantics::BeliefView*(const void*)>& bel) {
-  Report r;
-  W total = o.final + o.blocked + o.cut;
-  if (support::is_zero(total)) total = W(1);
-  W fin = o.final / total, blk = o.blocked / total, cut = o.cut / total;
-  r.final = support::to_double(fin);
-  r.blocked = support::to_double(blk);
-  r.cut = support::to_double(cut);
-  if (exact) {
-    r.final_exact = support::exact_text(fin);
-    r.blocked_exact = support::exact_text(blk);
-    r.cut_exact = support::exact_text(cut);
-  }
+  Sums<W> r;
+  r.final = o.final;
+  r.blocked = o.blocked;
+  r.cut = o.cut;
   r.stats = o.stats;
   const semantics::BeliefView* saved = e.belief();
   for (auto& q : qs) {
-    QueryResult qr;
-    qr.name = q.name;
-    qr.formula = ast::show(q.expr);
-    qr.probability = check::is_formula(e.domain(), q.expr);
+    bool prob = check::is_formula(e.domain(), q.expr);
     W acc{};
     for (auto& f : o.finals) {
       e.set_belief(bel ? bel(f.aux) : nullptr);
-      if (qr.probability) {
+      if (prob) {
         if (e.holds(q.expr, f.s)) acc += f.w;
       } else {
-        Num v = e.number_value(q.expr, f.s);
-        acc += f.w * support::weight_from<W>(v);
+        acc += f.w * support::weight_from<W>(e.number_value(q.expr, f.s));
       }
     }
     e.set_belief(saved);
+    r.acc.push_back(acc);
+  }
+  return r;
+}
+
+template <class W>
+Report report_from_sums(const domain::Domain& d, const std::vector<Sums<W>>& parts, const std::vector<QuerySpec>& qs,
+                        bool exact) {
+  Report r;
+  W final{}, blocked{}, cut{};
+  std::vector<W> acc(qs.size());
+  for (auto& p : parts) {
+    final += p.final;
+    blocked += p.blocked;
+    cut += p.cut;
+    for (size_t i = 0; i < qs.size(); ++i) acc[i] += p.acc[i];
+    r.stats.configurations += p.stats.configurations;
+    r.stats.transitions += p.stats.transitions;
+    r.stats.merges += p.stats.merges;
+    r.stats.peak_configurations = std::max(r.stats.peak_configurations, p.stats.peak_configurations);
+    r.stats.seconds = std::max(r.stats.seconds, p.stats.seconds);
+    r.stats.peak_rss_kb = std::max(r.stats.peak_rss_kb, p.stats.peak_rss_kb);
+    r.stats.terms = std::max(r.stats.terms, p.stats.terms);
+    r.stats.states = std::max(r.stats.states, p.stats.states);
+  }
+  W total = final + blocked + cut;
+  if (support::is_zero(total)) total = W(1);
+  W fin = final / total, blk = blocked / total, ct = cut / total;
+  r.final = support::to_double(fin);
+  r.blocked = support::to_double(blk);
+  r.cut = support::to_double(ct);
+  if (exact) {
+    r.final_exact = support::exact_text(fin);
+    r.blocked_exact = support::exact_text(blk);
+    r.cut_exact = support::exact_text(ct);
+  }
+  for (size_t i = 0; i < qs.size(); ++i) {
+    QueryResult qr;
+    qr.name = qs[i].name;
+    qr.formula = ast::show(qs[i].expr);
+    qr.probability = check::is_formula(d, qs[i].expr);
     if (qr.probability) {
-      W v = acc / total;
+      W v = acc[i] / total;
       qr.value = support::to_double(v);
       if (exact) qr.exact = support::exact_text(v);
-    } else if (!support::is_zero(o.final)) {
-      W v = acc / o.final;
+    } else if (!support::is_zero(final)) {
+      W v = acc[i] / final;
       qr.value = support::to_double(v);
       if (exact) qr.exact = support::exact_text(v);
     }
@@ -54,6 +83,21 @@ Report make_report(semantics::Engine& e, const Outcome<W>& o, const std::vector<
   return r;
 }
 
+template <class W>
+Report make_report(semantics::Engine& e, const Outcome<W>& o, const std::vector<QuerySpec>& qs, bool exact,
+                   const std::function<const semantics::BeliefView*(const void*)>& bel) {
+  std::vector<Sums<W>> parts{query_sums(e, o, qs, bel)};
+  return report_from_sums(e.domain(), parts, qs, exact);
+}
+
+template Sums<double> query_sums<double>(semantics::Engine&, const Outcome<double>&, const std::vector<QuerySpec>&,
+                                         const std::function<const semantics::BeliefView*(const void*)>&);
+template Sums<Rational> query_sums<Rational>(semantics::Engine&, const Outcome<Rational>&, const std::vector<QuerySpec>&,
+                                             const std::function<const semantics::BeliefView*(const void*)>&);
+template Report report_from_sums<double>(const domain::Domain&, const std::vector<Sums<double>>&,
+                                         const std::vector<QuerySpec>&, bool);
+template Report report_from_sums<Rational>(const domain::Domain&, const std::vector<Sums<Rational>>&,
+                                           const std::vector<QuerySpec>&, bool);
 template Report make_report<double>(semantics::Engine&, const Outcome<double>&, const std::vector<QuerySpec>&, bool,
                                     const std::function<const semantics::BeliefView*(const void*)>&);
 template Report make_report<Rational>(semantics::Engine&, const Outcome<Rational>&, const std::vector<QuerySpec>&,

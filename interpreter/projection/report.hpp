@@ -34,6 +34,23 @@ struct Report {
   std::optional<uint64_t> seed;
 };
 
+// The additive parts of a report: masses and, per query, the mass where a
+// formula holds or the sum of w * value (for expectations).
+template <class W>
+struct Sums {
+  W final{}, blocked{}, cut{};
+  std::vector<W> acc;
+  Stats stats;
+};
+
+template <class W>
+Sums<W> query_sums(semantics::Engine& e, const Outcome<W>& o, const std::vector<QuerySpec>& qs,
+                   const std::function<const semantics::BeliefView*(const void*)>& bel);
+// Adds the parts in order (so a fixed order gives bit-identical results) and normalises.
+template <class W>
+Report report_from_sums(const domain::Domain& d, const std::vector<Sums<W>>& parts, const std::vector<QuerySpec>& qs,
+                        bool exact);
+
 // Evaluates in each final configuration's state (with its belief, if `bel`
 // is given, for bel/btest queries). Throws semantics::RuntimeError.
 template <class W>

@@ -7,7 +7,7 @@
 
 namespace pg::support {
 namespace {
-using i128 = __int128;
+__extension__ typedef __int128 i128;
 
 bool fits(i128 v) { return v >= INT64_MIN + 1 && v <= INT64_MAX; }
 
