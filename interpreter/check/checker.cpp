@@ -703,7 +703,8 @@ void check_domain(const Domain& d, support::Diagnostics& diags, const CheckOptio
     return;
   }
   bool rp = opt.rp == CheckOptions::Rp::On ||
-            (opt.rp == CheckOptions::Rp::Auto && (d.has_processes() || uses_belief(d, opt.main)));
+            (opt.rp == CheckOptions::Rp::Auto && (d.has_processes() || uses_belief(d, opt.main))) ||
+            (opt.rp == CheckOptions::Rp::Belief && uses_belief(d, opt.main));
   if (rp && mainp->syn) {
     support::Diagnostics tmp;
     Checker r{d, tmp, true, "GOLOG_rp main program '" + opt.main + "'", {}};

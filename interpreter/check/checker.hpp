@@ -12,8 +12,9 @@ namespace pg::check {
 struct CheckOptions {
   std::string main = "main";
   bool require_main = false;  // report a missing main procedure
-  // GOLOG_rp check of main: Auto = when main uses bel/btest or process/2 exists.
-  enum class Rp { Off, Auto, On } rp = Rp::Auto;
+  // GOLOG_rp check of main: Auto = when main uses bel/btest or process/2
+  // exists (pgolog check); Belief = when main uses bel/btest (project).
+  enum class Rp { Off, Auto, Belief, On } rp = Rp::Auto;
 };
 
 // Reports every problem found to `diags` (all of them, with locations).

@@ -63,16 +63,9 @@ int cmd_project(const std::vector<std::string>& args) {
 
   domain::Domain d;
   support::Diagnostics diags;
-  if (!load_domain({file}, d, diags)) {
-    print_diags(diags);
-    return kFail;
-  }
-  check::CheckOptions co;
-  co.main = main;
-  co.require_main = true;
+  // GOLOG_rp restrictions apply when the plan appeals to beliefs (closed loop).
+  if (!load_and_check(file, main, check::CheckOptions::Rp::Belief, d, diags)) return kFail;
   bool closed = check::uses_belief(d, main);
-  co.rp = closed ? check::CheckOptions::Rp::On : check::CheckOptions::Rp::Off;
-  check::check_domain(d, diags, co);
   std::vector<QuerySpec> qs;
   if (vm.count("query")) {
     for (auto& qtext : vm["query"].as<std::vector<std::string>>()) {

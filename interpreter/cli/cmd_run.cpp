@@ -163,15 +163,7 @@ int cmd_run(const std::vector<std::string>& args) {
 
   domain::Domain d;
   support::Diagnostics diags;
-  if (!load_domain({file}, d, diags)) {
-    print_diags(diags);
-    return kFail;
-  }
-  check::CheckOptions co;
-  co.main = main;
-  co.require_main = true;
-  co.rp = check::CheckOptions::Rp::On;
-  check::check_domain(d, diags, co);
+  if (!load_and_check(file, main, check::CheckOptions::Rp::On, d, diags)) return kFail;
   if (vm.count("watch"))
     for (auto& w : vm["watch"].as<std::vector<std::string>>()) {
       ast::T t;

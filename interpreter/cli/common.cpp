@@ -30,6 +30,20 @@ bool load_domain(const std::vector<std::string>& files, domain::Domain& d, suppo
   return !diags.has_errors();
 }
 
+bool load_and_check(const std::string& file, const std::string& main, check::CheckOptions::Rp rp, domain::Domain& d,
+                    support::Diagnostics& diags) {
+  if (!load_domain({file}, d, diags)) {
+    print_diags(diags);
+    return false;
+  }
+  check::CheckOptions co;
+  co.main = main;
+  co.require_main = true;
+  co.rp = rp;
+  check::check_domain(d, diags, co);
+  return true;
+}
+
 bool parse_cli_term(const std::string& what, const std::string& text, const domain::Domain& d, ast::T& out,
                     support::Diagnostics& diags, bool as_program) {
   uint32_t id = support::sources().add("<" + what + ">", "", text);

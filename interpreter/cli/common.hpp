@@ -24,6 +24,11 @@ int usage_error(const std::string& cmd, const std::string& msg);
 
 // Loads the stdlib and the files, finishes the domain. Prints diagnostics.
 bool load_domain(const std::vector<std::string>& files, domain::Domain& d, support::Diagnostics& diags);
+// Loads `file` and checks it with `main` as the entry procedure (required).
+// Returns false when loading failed (diagnostics printed); check problems are
+// left in `diags` for the caller to add to and print.
+bool load_and_check(const std::string& file, const std::string& main, check::CheckOptions::Rp rp, domain::Domain& d,
+                    support::Diagnostics& diags);
 // Parses a formula/expression given on the command line (named `what`).
 bool parse_cli_term(const std::string& what, const std::string& text, const domain::Domain& d, ast::T& out,
                     support::Diagnostics& diags, bool as_program = false);

@@ -24,6 +24,13 @@ uint64_t peak_rss_kb() {
 
 namespace {
 
+void finish_stats(Stats& st, std::chrono::steady_clock::time_point t0) {
+  st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  st.peak_rss_kb = peak_rss_kb();
+  st.terms = ast::interned_count();
+  st.states = semantics::interned_states();
+}
+
 struct NumLess {
   bool operator()(const Num& a, const Num& b) const { return a < b; }
 };
@@ -205,10 +212,7 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
     out.error_loc = e.loc;
     out.error_message = e.message;
   }
-  out.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  out.stats.peak_rss_kb = peak_rss_kb();
-  out.stats.terms = ast::interned_count();
-  out.stats.states = semantics::interned_states();
+  finish_stats(out.stats, t0);
   return out;
 }
 
@@ -274,10 +278,7 @@ Outcome<W> project_naive(Stepper& st, const std::vector<Start>& starts, const Li
     out.error_loc = e.loc;
     out.error_message = e.message;
   }
-  out.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  out.stats.peak_rss_kb = peak_rss_kb();
-  out.stats.terms = ast::interned_count();
-  out.stats.states = semantics::interned_states();
+  finish_stats(out.stats, t0);
   return out;
 }
 

@@ -39,7 +39,6 @@ initially(x, 1).
 initially(y, 2).
 )pg";
 
-std::string show(T t) { return ast::show(t); }
 
 }  // namespace
 
