@@ -12,7 +12,7 @@
 # Exact projection of widgets20 under --max-configs 100000 should fail fast
 # (exit 1, a message naming --max-configs); it currently takes ~10 minutes
 # before failing, so that check is tests/scripts/sampling_widgets_max_configs.sh.pending;
-# the 12-widget version is tests/golden/sampling/widgets12_max_configs.pg.
+# the 8-widget version is tests/golden/sampling/widgets8_max_configs.pg.
 #
 #   bash tests/scripts/sampling_widgets.sh build/pgolog
 set -u
