@@ -1,6 +1,7 @@
 #include "belief/belief.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "ast/printer.hpp"
 
@@ -32,20 +33,31 @@ double Updater<W>::next_uniform() {
 
 template <class W>
 std::vector<Entry<W>> Updater<W>::resample(std::vector<Entry<W>> es) {
-  // Systematic resampling of particles_ particles from the merged entries.
+  // Stratified resampling of particles_ particles from the merged entries:
+  // particle i is drawn at (i + U_i) * step with its own uniform U_i. (One
+  // shared offset, systematic resampling, would be wrong here: after a
+  // resampling every entry weighs whole steps, the branches of a prob split
+  // those steps identically, and one offset then picks the same branch in all
+  // of them.)
   double total = 0;
   for (auto& e : es) total += support::to_double(e.w);
   double step = total / static_cast<double>(particles_);
-  double u = next_uniform() * step, acc = 0;
   std::vector<Entry<W>> out;
+  size_t i = 0;
+  double acc = 0;
+  double u = next_uniform() * step;
   for (auto& e : es) {
     acc += support::to_double(e.w);
     size_t k = 0;
-    while (u < acc && k < particles_) {
+    while (i < particles_ && u < acc) {
       ++k;
-      u += step;
+      ++i;
+      u = (static_cast<double>(i) + next_uniform()) * step;
     }
     if (k) out.push_back(Entry<W>{e.s, e.ll, support::weight_from<W>(Num(static_cast<int64_t>(k)))});
+  }
+  if (i < particles_ && !out.empty()) {  // rounding at the very end: give the rest to the last entry
+    out.back().w += support::weight_from<W>(Num(static_cast<int64_t>(particles_ - i)));
   }
   return out;
 }
@@ -68,7 +80,9 @@ Belief<W> Updater<W>::make(std::vector<Entry<W>> es) {
     total += e.w;
   }
   if (n.entries.empty()) return nullptr;
+  resampled_last_ = false;
   if (particles_ && n.entries.size() > particles_) {
+    resampled_last_ = true;
     n.entries = resample(std::move(n.entries));
     total = W{};
     for (auto& e : n.entries) total += e.w;
@@ -94,7 +108,7 @@ Belief<W> Updater<W>::initial(const std::vector<std::pair<Num, State>>& init) {
   std::vector<Entry<W>> es;
   T kernel = ast::atom(ast::names().kernel);
   for (auto& [w, s] : init) es.push_back(Entry<W>{s, kernel, support::weight_from<W>(w)});
-  return make(std::move(es));
+  return mark(make(std::move(es)), nullptr);
 }
 
 template <class W>
@@ -151,7 +165,7 @@ template <class W>
 Belief<W> Updater<W>::advance(Belief<W> b, const Num& t) {
   std::vector<Entry<W>> out;
   for (auto& en : b->entries) advance_entry(en, t, out);
-  return make(std::move(out));
+  return mark(make(std::move(out)), b);
 }
 
 template <class W>
@@ -165,7 +179,7 @@ Belief<W> Updater<W>::act(Belief<W> b, T g, const Num& t) {
   e_.set_belief(nullptr);
   for (auto& en : a->entries) out.push_back(Entry<W>{e_.apply(g, en.s), en.ll, en.w});
   e_.set_belief(saved);
-  Belief<W> r = make(std::move(out));
+  Belief<W> r = mark(make(std::move(out)), a);
   act_cache_.emplace(key, r);
   return r;
 }
@@ -196,18 +210,18 @@ std::optional<Belief<W>> Updater<W>::observe(Belief<W> b, T reply, const Num& t)
     }
   }
   e_.set_belief(saved);
-  if (particles_) {
+  if (particles_ && approx_.count(a)) {
     W kept{};
     for (auto& en : out) kept += en.w;
     double frac = support::to_double(kept);  // a's weights sum to 1
-    double eff = frac * static_cast<double>(std::min(particles_, a->entries.size() * particles_));
+    double eff = std::round(frac * static_cast<double>(particles_));
     if (!out.empty() && eff < static_cast<double>(particles_) / 10)
       warnings_.push_back("particle filter degenerating at t=" + t.to_string() + ": " + ast::show(reply) +
                           " was predicted by a fraction " + Num::inexact(frac).to_string() +
                           " of the particles (about " + std::to_string(static_cast<long long>(eff)) + " of " +
                           std::to_string(particles_) + "); consider more --particles");
   }
-  Belief<W> r = make(std::move(out));
+  Belief<W> r = mark(make(std::move(out)), a);
   obs_cache_.emplace(key, r);
   if (!r) return std::nullopt;
   return r;
@@ -220,15 +234,23 @@ W Updater<W>::bel(Belief<W> b, T f) {
   if (it != bel_cache_.end()) return it->second;
   const semantics::BeliefView* saved = e_.belief();
   e_.set_belief(nullptr);
-  W acc{};
+  // acc / (acc + rest), not acc alone: with floating-point weights the
+  // normalised weights need not add up to exactly 1, but x / (x + 0) is 1.
+  W acc{}, rest{};
   try {
-    for (auto& en : b->entries)
-      if (e_.holds(f, en.s)) acc += en.w;
+    for (auto& en : b->entries) {
+      if (e_.holds(f, en.s))
+        acc += en.w;
+      else
+        rest += en.w;
+    }
   } catch (...) {
     e_.set_belief(saved);
     throw;
   }
   e_.set_belief(saved);
+  if (support::is_zero(rest)) acc = W(1);
+  else if (!support::is_zero(acc)) acc = acc / (acc + rest);
   bel_cache_.emplace(key, acc);
   return acc;
 }

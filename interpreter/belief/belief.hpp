@@ -81,6 +81,12 @@ class Updater {
   semantics::Engine& e_;
   size_t particles_ = 0;
   uint64_t rng_state_ = 1;
+  bool resampled_last_ = false;                 // the last make() resampled
+  std::unordered_set<const void*> approx_;      // beliefs that descend from a resampling
+  Belief<W> mark(Belief<W> r, Belief<W> from) {
+    if (r && (resampled_last_ || (from && approx_.count(from)))) approx_.insert(r);
+    return r;
+  }
   std::vector<std::string> warnings_;
   double next_uniform();
   std::vector<Entry<W>> resample(std::vector<Entry<W>> es);

@@ -52,12 +52,15 @@ int do_run(semantics::Engine& e, const std::vector<std::pair<support::Num, seman
     std::mt19937_64 g(projection::mix_seed(ro.seed, 1));
     size_t pick = 0;
     semantics::State s0 = nullptr;
+    // The truth comes from the exact prior, even when the controller keeps particles.
+    belief::Updater<W> exact_prior(e);
+    auto prior = ro.particles ? exact_prior.initial(init) : b0;
     if (truth.empty()) {
-      pick = online::draw_entry(b0, g);
-      s0 = b0->entries[pick].s;
+      pick = online::draw_entry(prior, g);
+      s0 = prior->entries[pick].s;
     } else {
       std::vector<std::pair<double, semantics::State>> ok;
-      for (auto& en : b0->entries) {
+      for (auto& en : prior->entries) {
         bool all = true;
         for (auto& [k, v] : truth) {
           ast::T cur = semantics::value_of(d, en.s, k);
@@ -67,7 +70,7 @@ int do_run(semantics::Engine& e, const std::vector<std::pair<support::Num, seman
       }
       if (ok.empty()) {
         std::vector<std::pair<ast::T, ast::T>> upd(truth.begin(), truth.end());
-        s0 = semantics::with_updates(d, b0->entries[0].s, upd);
+        s0 = semantics::with_updates(d, prior->entries[0].s, upd);
         std::cerr << "pgolog run: warning: the --truth situation has probability 0 under the initial belief\n";
       } else {
         double total = 0;

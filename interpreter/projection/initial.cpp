@@ -1,5 +1,7 @@
 #include "projection/initial.hpp"
 
+#include <unordered_map>
+
 namespace pg::projection {
 
 std::vector<std::pair<Num, State>> initial_situations(semantics::Engine& e) {
@@ -14,17 +16,15 @@ std::vector<std::pair<Num, State>> initial_situations(semantics::Engine& e) {
     if (o.error) throw semantics::RuntimeError{o.error_loc.known() ? o.error_loc : loc, "in initial_belief: " + o.error_message};
     if (o.final == 0) throw semantics::RuntimeError{loc, "initial_belief program has no final run: the prior is empty"};
     std::vector<std::pair<Num, State>> next;
+    std::unordered_map<State, size_t> index;
     for (auto& f : o.finals) {
       State s0 = semantics::with_start(f.s, Num(0));
-      support::Rational w = f.w / o.final;
-      Num wn = support::to_num(w);
-      bool merged = false;
-      for (auto& x : next)
-        if (x.second == s0) {
-          x.first = x.first + wn;
-          merged = true;
-        }
-      if (!merged) next.push_back({wn, s0});
+      Num wn = support::to_num(support::Rational(f.w / o.final));
+      auto [it, fresh] = index.emplace(s0, next.size());
+      if (fresh)
+        next.push_back({wn, s0});
+      else
+        next[it->second].first = next[it->second].first + wn;
     }
     states = std::move(next);
   }

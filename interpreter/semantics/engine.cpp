@@ -731,15 +731,14 @@ std::vector<std::pair<Num, State>> Engine::initial_states() {
   }
   // Merge equal states (e.g. two clauses for one fluent), keep first-seen order.
   std::vector<std::pair<Num, State>> out;
+  std::unordered_map<State, size_t> index;
   for (auto& [w, kv] : acc) {
     State s = make_state(d_, Num(0), kv);
-    bool merged = false;
-    for (auto& o : out)
-      if (o.second == s) {
-        o.first = o.first + w;
-        merged = true;
-      }
-    if (!merged) out.push_back({w, s});
+    auto [it, fresh] = index.emplace(s, out.size());
+    if (fresh)
+      out.push_back({w, s});
+    else
+      out[it->second].first = out[it->second].first + w;
   }
   return out;
 }
