@@ -527,6 +527,11 @@ bool Engine::final_rec(T p, State s, int depth) {
     case Op::Conc:
       return final_rec(p->arg(0), s, depth + 1) && final_rec(p->arg(1), s, depth + 1);
     case Op::Let: {
+      // A body that starts with a test, a prob or an action is never final,
+      // whatever the variable's value: no need to substitute (waitTime).
+      T body = p->arg(1);
+      while (body->op == Op::Cons) body = body->arg(0);
+      if (body->op == Op::Test || body->op == Op::Prob || is_action(body)) return false;
       T b = p->arg(0);
       T v = value(b->arg(1), s);
       return final_rec(ast::subst1(p->arg(1), b->arg(0)->name, v), s, depth + 1);
