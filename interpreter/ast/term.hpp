@@ -41,6 +41,19 @@ enum class Op : uint8_t {
   Send, Reply, TUpdate, TossHead, TossTail, SetF, ClipF, AssignF,
 };
 
+// Connectives, comparisons, quantifiers and btest: the operators whose value
+// is a truth value (true/false are atoms and not included).
+inline bool is_formula_op(Op op) {
+  switch (op) {
+    case Op::And: case Op::Or: case Op::Neg: case Op::Implies: case Op::Equiv:
+    case Op::Eq: case Op::Neq: case Op::Lt: case Op::Le: case Op::Gt: case Op::Ge:
+    case Op::Some: case Op::All: case Op::BTest:
+      return true;
+    default:
+      return false;
+  }
+}
+
 struct Node;
 using T = const Node*;
 

@@ -662,28 +662,7 @@ bool uses_belief(const Domain& d, const std::string& main) {
 }
 
 bool is_formula(const Domain& d, T t) {
-  using ast::Op;
-  switch (t->op) {
-    case Op::True:
-    case Op::False:
-    case Op::And:
-    case Op::Or:
-    case Op::Neg:
-    case Op::Implies:
-    case Op::Equiv:
-    case Op::Eq:
-    case Op::Neq:
-    case Op::Lt:
-    case Op::Le:
-    case Op::Gt:
-    case Op::Ge:
-    case Op::Some:
-    case Op::All:
-    case Op::BTest:
-      return true;
-    default:
-      break;
-  }
+  if (t->op == ast::Op::True || t->op == ast::Op::False || ast::is_formula_op(t->op)) return true;
   if (t->is_atom() || t->is_compound()) {
     const auto* f = d.fluent(t->name, t->arity);
     return f && f->type == FluentType::Bool;

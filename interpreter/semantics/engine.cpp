@@ -100,21 +100,6 @@ T Engine::value_at(T t, State s, const Num* start) {
       if (!a->is_num()) fail(t, "arithmetic on a non-number in '" + show(t) + "'");
       return ast::number(-a->num);
     }
-    case Op::And:
-    case Op::Or:
-    case Op::Neg:
-    case Op::Implies:
-    case Op::Equiv:
-    case Op::Eq:
-    case Op::Neq:
-    case Op::Lt:
-    case Op::Le:
-    case Op::Gt:
-    case Op::Ge:
-    case Op::Some:
-    case Op::All:
-    case Op::BTest:
-      return bool_atom(holds_at(t, s, start));
     case Op::Bel: {
       if (!belief_) fail(t, "'bel' needs a belief state: use it in a program given to 'run' or in a closed-loop projection");
       return ast::number(belief_->bel(t->arg(0)));
@@ -128,6 +113,7 @@ T Engine::value_at(T t, State s, const Num* start) {
       return ast::list(el);
     }
     default:
+      if (ast::is_formula_op(t->op)) return bool_atom(holds_at(t, s, start));
       break;
   }
   if (d_.fluent(t->name, t->arity)) return value_of(d_, s, fluent_key(t, s, start));
