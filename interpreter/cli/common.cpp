@@ -70,7 +70,10 @@ int parse_options(const std::string& cmd, const std::string& usage, const po::op
   try {
     po::store(po::command_line_parser(args).options(opts).positional(pos).run(), vm);
     if (vm.count("help")) {
-      std::cout << "Usage: pgolog " << cmd << " " << usage << "\n\n" << opts << "\n";
+      po::options_description visible("Options");  // without the positional FILE
+      for (auto& o : opts.options())
+        if (o->long_name() != "file") visible.add(o);
+      std::cout << "Usage: pgolog " << cmd << " " << usage << "\n\n" << visible << "\n";
       return kOk;
     }
     po::notify(vm);
