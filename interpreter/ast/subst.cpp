@@ -50,13 +50,8 @@ T rec(T t, std::span<const Binding> b) {
     T args[2] = {new_a, body};
     return compound(t->name, args);
   }
-  T buf[8];
-  std::vector<T> big;
-  T* out = buf;
-  if (t->arity > 8) {
-    big.resize(t->arity);
-    out = big.data();
-  }
+  ArgBuf outbuf(t->arity);
+  T* out = outbuf.data();
   bool changed = false;
   for (uint32_t i = 0; i < t->arity; ++i) {
     out[i] = rec(t->arg(i), b);

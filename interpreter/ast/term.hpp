@@ -79,6 +79,20 @@ struct Node {
   bool is(Sym functor, uint32_t n) const { return (kind == Kind::Compound || (kind == Kind::Atom && n == 0)) && name == functor && arity == n; }
 };
 
+// Scratch space for the arguments of a term being rebuilt: inline for up to
+// eight, on the heap beyond.
+class ArgBuf {
+ public:
+  explicit ArgBuf(size_t n) : p_(n <= 8 ? inline_ : (heap_.resize(n), heap_.data())) {}
+  T& operator[](size_t i) { return p_[i]; }
+  T* data() { return p_; }
+
+ private:
+  T inline_[8];
+  std::vector<T> heap_;
+  T* p_;
+};
+
 // Constructors (interning).
 T atom(Sym s);
 T atom(std::string_view s);

@@ -40,13 +40,8 @@ void Engine::fail(T at, const std::string& msg) const {
 
 T Engine::fluent_key(T t, State s, const Num* start) {
   if (t->is_atom()) return t;
-  T buf[8];
-  std::vector<T> big;
-  T* out = buf;
-  if (t->arity > 8) {
-    big.resize(t->arity);
-    out = big.data();
-  }
+  ast::ArgBuf outbuf(t->arity);
+  T* out = outbuf.data();
   bool changed = false;
   for (uint32_t i = 0; i < t->arity; ++i) {
     out[i] = value_at(t->arg(i), s, start);
@@ -359,13 +354,8 @@ bool Engine::is_action(T t) const {
 
 T Engine::ground_action(T a, State s) {
   if (a->arity == 0) return a;
-  T buf[8];
-  std::vector<T> big;
-  T* out = buf;
-  if (a->arity > 8) {
-    big.resize(a->arity);
-    out = big.data();
-  }
+  ast::ArgBuf outbuf(a->arity);
+  T* out = outbuf.data();
   for (uint32_t i = 0; i < a->arity; ++i) {
     T x = a->arg(i);
     if ((a->op == Op::SetF || a->op == Op::ClipF || a->op == Op::AssignF) && i == 0) {
