@@ -78,12 +78,21 @@ struct Shard {
   support::FlatSet<const Node*> set;
   std::deque<Node> nodes;
   ArgArena args;
+  // Collection: young nodes (in creation order), freed node slots and freed
+  // argument arrays by arity (arrays longer than kFreeArity are not reused).
+  std::vector<Node*> young;
+  std::vector<Node*> free_nodes;
+  static constexpr size_t kFreeArity = 8;
+  std::vector<T*> free_args[kFreeArity + 1];
 };
 struct Table {
   Shard shards[kShards];
   std::atomic<uint32_t> next_id{0};
   std::mutex loc_m;
   std::unordered_map<const Node*, support::Loc> locs;
+  // First id of the young generation; UINT32_MAX when no collection scope is open.
+  uint32_t young_from = UINT32_MAX;
+  size_t young = 0, collected = 0;
 };
 // Never destroyed: terms are referenced until the process ends.
 Table& table() {
@@ -109,7 +118,15 @@ T intern(Kind kind, Sym name, const Num* num, std::span<const T> args) {
     if (g_threads) seen.insert(k.hash, found);
     return found;
   }
-  Node& n = sh.nodes.emplace_back();
+  Node* slot;
+  if (!sh.free_nodes.empty()) {
+    slot = sh.free_nodes.back();
+    sh.free_nodes.pop_back();
+    *slot = Node{};
+  } else {
+    slot = &sh.nodes.emplace_back();
+  }
+  Node& n = *slot;
   n.kind = kind;
   n.name = name;
   if (num) n.num = *num;
@@ -119,7 +136,13 @@ T intern(Kind kind, Sym name, const Num* num, std::span<const T> args) {
   n.ground = kind != Kind::Var;
   n.depth = 1;
   if (!args.empty()) {
-    T* block = sh.args.alloc(args.size());
+    T* block;
+    if (args.size() <= Shard::kFreeArity && !sh.free_args[args.size()].empty()) {
+      block = sh.free_args[args.size()].back();
+      sh.free_args[args.size()].pop_back();
+    } else {
+      block = sh.args.alloc(args.size());
+    }
     for (size_t i = 0; i < args.size(); ++i) {
       block[i] = args[i];
       n.ground = n.ground && args[i]->ground;
@@ -130,6 +153,10 @@ T intern(Kind kind, Sym name, const Num* num, std::span<const T> args) {
     n.args_ = nullptr;
   }
   n.op = classify(kind, name, args.size());
+  if (n.id >= tb.young_from) {
+    sh.young.push_back(&n);
+    ++tb.young;
+  }
   sh.set.insert(n.hash, &n);
   if (g_threads) seen.insert(n.hash, &n);
   return &n;
@@ -306,7 +333,79 @@ bool list_elems(T t, std::vector<T>& out) {
   return t->is_atom(n.nil);
 }
 
-size_t interned_count() { return table().next_id.load(); }
+size_t interned_count() { return table().next_id.load() - table().collected; }
+
+namespace gc {
+
+bool open() {
+  Table& tb = table();
+  if (g_threads || tb.young_from != UINT32_MAX) return false;
+  tb.young_from = tb.next_id.load() + 1;
+  tb.young = 0;
+  return true;
+}
+
+void close() {
+  Table& tb = table();
+  tb.young_from = UINT32_MAX;
+  tb.young = 0;
+  for (Shard& sh : tb.shards) sh.young.clear();
+}
+
+bool is_open() { return table().young_from != UINT32_MAX; }
+size_t young_count() { return table().young; }
+
+void mark(T t) {
+  const uint32_t from = table().young_from;
+  if (t->id < from || t->marked) return;
+  thread_local std::vector<T> stack;
+  stack.push_back(t);
+  t->marked = true;
+  while (!stack.empty()) {
+    T x = stack.back();
+    stack.pop_back();
+    for (uint32_t i = 0; i < x->arity; ++i) {
+      T a = x->args_[i];
+      if (a->id >= from && !a->marked) {
+        a->marked = true;
+        stack.push_back(a);
+      }
+    }
+  }
+}
+
+bool dead(T t) { return t->id >= table().young_from && !t->marked; }
+
+size_t sweep() {
+  Table& tb = table();
+  const uint32_t from = tb.young_from;
+  if (from == UINT32_MAX) return 0;
+  size_t freed = 0;
+  for (Shard& sh : tb.shards) {
+    if (sh.young.empty()) continue;
+    sh.set.erase_if([&](const Node* n) { return n->id >= from && !n->marked; });
+    size_t keep = 0;
+    for (Node* n : sh.young) {
+      if (n->marked) {
+        n->marked = false;
+        sh.young[keep++] = n;
+        continue;
+      }
+      if (n->arity > 0 && n->arity <= Shard::kFreeArity) sh.free_args[n->arity].push_back(const_cast<T*>(n->args_));
+      n->id = 0;  // a freed slot is not young (and is never found: it left the set)
+      sh.free_nodes.push_back(n);
+      ++freed;
+    }
+    sh.young.resize(keep);
+  }
+  tb.young -= freed;
+  tb.collected += freed;
+  return freed;
+}
+
+size_t collected_count() { return table().collected; }
+
+}  // namespace gc
 void enable_thread_safety() { g_threads = true; }
 
 support::Loc loc_of(T t) {

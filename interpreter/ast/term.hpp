@@ -61,6 +61,7 @@ struct Node {
   Kind kind;
   Op op;
   bool ground;        // no variables inside
+  mutable bool marked = false;  // reachable, during a collection (gc::mark)
   uint32_t arity;     // number of args (0 for non-compounds)
   uint32_t id;        // creation order; a stable total order on terms
   uint32_t depth;     // 1 for leaves
@@ -116,10 +117,35 @@ struct Names {
 };
 const Names& names();
 
-// Number of interned nodes (for --stats).
+// Number of live interned nodes: created minus collected (for --stats).
 size_t interned_count();
 // Enables locking in the intern table (call before using terms from several threads).
 void enable_thread_safety();
+
+// Collection of terms that are no longer used (single-threaded drivers only).
+// Terms interned while a collection scope is open are "young"; a young term
+// is only ever referenced by younger terms and by the driver's own roots, so
+// a sweep may free every young term the driver did not mark. Old terms (the
+// domain, the parsed program, everything created before the scope) are never
+// freed. A freed term's slot is reused for a new term with a new id.
+namespace gc {
+// Opens a scope; false (and nothing happens) when one is already open or
+// threads are enabled. close() makes the remaining young terms permanent.
+bool open();
+void close();
+bool is_open();
+// Young terms interned since the scope opened (live and dead).
+size_t young_count();
+// Marks t and the young terms inside it as reachable.
+void mark(T t);
+// Young and not marked (meaningful between marking and sweep()).
+bool dead(T t);
+// Frees the young terms that were not marked and clears the marks; returns
+// how many were freed.
+size_t sweep();
+// Number of terms freed by sweeps so far (for --stats).
+size_t collected_count();
+}  // namespace gc
 
 // Source location where a term was first read (unknown for computed terms).
 support::Loc loc_of(T t);

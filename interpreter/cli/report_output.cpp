@@ -23,6 +23,8 @@ nlohmann::ordered_json stats_json(const projection::Stats& s, bool full) {
     j["peak_memory_kb"] = s.peak_rss_kb;
     j["terms"] = s.terms;
     j["states"] = s.states;
+    j["collected"] = s.collected;
+    j["collections"] = s.collections;
   }
   j["seconds"] = s.seconds;
   return j;
@@ -94,8 +96,9 @@ void print_text(const Report& r, const std::string& file, size_t nstarts, bool e
     std::cout << fmt::format(
         "stats\n  configurations       {}\n  transitions          {}\n  merges               {}\n"
         "  peak configurations  {}\n  peak memory          {} KiB\n  interned terms       {}\n  interned states      {}\n"
-        "  seconds              {:.6f}\n",
-        s.configurations, s.transitions, s.merges, s.peak_configurations, s.peak_rss_kb, s.terms, s.states, s.seconds);
+        "  collected            {} in {} collections\n  seconds              {:.6f}\n",
+        s.configurations, s.transitions, s.merges, s.peak_configurations, s.peak_rss_kb, s.terms, s.states,
+        s.collected, s.collections, s.seconds);
   }
 }
 

@@ -48,6 +48,49 @@ void add_end(std::vector<EndMass<W>>& v, std::unordered_map<Config, size_t, Conf
   }
 }
 
+// Collection of the terms and states that no configuration uses any more,
+// between time points of an exact projection: the roots are the agenda (the
+// configurations of later time points) and the end states; the time point
+// just finished is gone. Off when the stepper holds terms of its own (closed
+// loop) or threads are on.
+class Collection {
+ public:
+  Collection(bool want, size_t min) : min_(std::max<size_t>(min, 1)), threshold_(min_) {
+    if (!want || min == 0 || !ast::gc::open()) return;
+    if (!semantics::state_gc::open()) {
+      ast::gc::close();
+      return;
+    }
+    on_ = true;
+  }
+  ~Collection() {
+    if (!on_) return;
+    ast::gc::close();
+    semantics::state_gc::close();
+  }
+  Collection(const Collection&) = delete;
+  Collection& operator=(const Collection&) = delete;
+  bool due() const { return on_ && ast::gc::young_count() + semantics::state_gc::young_count() > threshold_; }
+  void mark(const Config& c) {
+    ast::gc::mark(c.prog);
+    semantics::state_gc::mark(c.s);
+  }
+  void mark(State s) { semantics::state_gc::mark(s); }
+  // Frees what was not marked; the next collection waits until the young
+  // generation has doubled (at least min_), so the cost stays linear.
+  size_t sweep(Stepper& st) {
+    st.prune_dead();
+    size_t freed = semantics::state_gc::sweep();
+    freed += ast::gc::sweep();
+    threshold_ = std::max(min_, 2 * (ast::gc::young_count() + semantics::state_gc::young_count()));
+    return freed;
+  }
+
+ private:
+  bool on_ = false;
+  size_t min_, threshold_;
+};
+
 template <class W>
 struct Node {
   Config key;
@@ -78,10 +121,21 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
   std::vector<Node<W>> nodes;
   std::unordered_map<Config, int, ConfigHash> index;
   std::vector<int> order, stack;
+  Collection gc(st.collectable(), lim.collect_min);
   try {
     auto last_report = t0;
     uint64_t tick = 0;
     while (!agenda.empty()) {
+      if (gc.due()) {
+        nodes.clear();
+        index.clear();
+        for (auto& [t, b] : agenda)
+          for (auto& [c, w] : b) gc.mark(c);
+        for (auto& e : out.finals) gc.mark(e.s);
+        for (auto& e : out.blockeds) gc.mark(e.s);
+        out.stats.collected += gc.sweep(st);
+        ++out.stats.collections;
+      }
       if (lim.on_progress && (++tick & 255) == 0) {
         auto now = std::chrono::steady_clock::now();
         if (now - last_report > std::chrono::seconds(2)) {

@@ -18,7 +18,9 @@ struct Stats {
   uint64_t peak_configurations = 0;
   double seconds = 0;
   uint64_t peak_rss_kb = 0;
-  uint64_t terms = 0;   // interned terms (programs, values) at the end
+  uint64_t terms = 0;   // interned terms (programs, values) live at the end
+  uint64_t collected = 0;    // terms and states freed by collections between time points
+  uint64_t collections = 0;  // how many collections ran
   uint64_t states = 0;  // interned world states at the end
 };
 

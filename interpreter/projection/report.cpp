@@ -52,6 +52,8 @@ Report report_from_sums(const domain::Domain& d, const std::vector<Sums<W>>& par
     r.stats.peak_rss_kb = std::max(r.stats.peak_rss_kb, p.stats.peak_rss_kb);
     r.stats.terms = std::max(r.stats.terms, p.stats.terms);
     r.stats.states = std::max(r.stats.states, p.stats.states);
+    r.stats.collected += p.stats.collected;
+    r.stats.collections += p.stats.collections;
   }
   W total = final + blocked + cut;
   if (support::is_zero(total)) total = W(1);

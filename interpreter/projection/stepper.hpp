@@ -60,6 +60,12 @@ class Stepper {
   // semantics::RuntimeError for mistakes in the program.
   virtual Resolution resolve(const Config& c) = 0;
   virtual semantics::Engine& engine() = 0;
+  // Whether the driver may collect unused terms and states between time
+  // points, marking only the configurations it holds (true when the stepper
+  // keeps no terms of its own beyond the engine's caches).
+  virtual bool collectable() const { return false; }
+  // Drops the stepper's cached terms that the collection found dead.
+  virtual void prune_dead() {}
 };
 
 // The plain projection stepper: turn(δ, s) repeated through silent steps.
@@ -68,6 +74,8 @@ class PlainStepper : public Stepper {
   explicit PlainStepper(semantics::Engine& e) : e_(e) {}
   Resolution resolve(const Config& c) override;
   semantics::Engine& engine() override { return e_; }
+  bool collectable() const override { return true; }
+  void prune_dead() override { e_.prune_dead(); }
 
  private:
   semantics::Engine& e_;
@@ -78,6 +86,10 @@ struct Limits {
   std::optional<Num> horizon;
   std::optional<uint64_t> max_steps;
   std::optional<uint64_t> max_configs;
+  // Exact projection collects unused terms and states between time points
+  // once this many young ones exist (then whenever their number doubles);
+  // 0 turns collection off. Tests set it small to collect at every step.
+  size_t collect_min = size_t{1} << 16;
   // Called about every two seconds of a long exact projection with the model
   // time reached, the live configurations and the seconds so far.
   std::function<void(const Num& model_time, uint64_t live, double seconds)> on_progress;

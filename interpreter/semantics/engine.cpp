@@ -481,6 +481,12 @@ T Engine::expand_call(T call) {
   return body;
 }
 
+void Engine::prune_dead() {
+  auto dead = [](const auto& kv) { return ast::gc::dead(kv.first) || ast::gc::dead(kv.second); };
+  std::erase_if(call_cache_, dead);
+  std::erase_if(foreach_cache_, dead);
+}
+
 bool Engine::final(T prog, State s) { return final_rec(prog, s, 0); }
 
 bool Engine::final_rec(T p, State s, int depth) {

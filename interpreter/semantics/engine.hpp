@@ -94,6 +94,10 @@ class Engine {
 
   [[noreturn]] void fail(T at, const std::string& msg) const;
 
+  // Drops cached expansions that mention terms a collection is about to free
+  // (between marking and ast::gc::sweep()).
+  void prune_dead();
+
  private:
   T value_at(T t, State s, const Num* start);
   bool holds_at(T f, State s, const Num* start);

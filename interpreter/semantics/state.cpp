@@ -24,10 +24,13 @@ struct Shard {
   std::mutex m;
   support::FlatSet<const StateNode*> set;
   std::deque<StateNode> nodes;
+  std::vector<StateNode*> young, free;
 };
 struct Table {
   Shard shards[kShards];
   std::atomic<uint32_t> next_id{0};
+  uint32_t young_from = UINT32_MAX;
+  size_t young = 0, collected = 0;
 };
 Table& table() {
   static Table* t = new Table;  // never destroyed: states live until exit
@@ -52,9 +55,21 @@ State intern(StateNode&& n) {
     if (g_lock) seen.insert(n.hash, f);
     return f;
   }
-  sh.nodes.push_back(std::move(n));
-  StateNode& stored = sh.nodes.back();
+  StateNode* slot;
+  if (!sh.free.empty()) {
+    slot = sh.free.back();
+    sh.free.pop_back();
+    *slot = std::move(n);
+  } else {
+    slot = &sh.nodes.emplace_back(std::move(n));
+  }
+  StateNode& stored = *slot;
+  stored.marked = false;
   stored.id = tb.next_id.fetch_add(1, std::memory_order_relaxed) + 1;
+  if (stored.id >= tb.young_from) {
+    sh.young.push_back(slot);
+    ++tb.young;
+  }
   sh.set.insert(stored.hash, &stored);
   if (g_lock) seen.insert(stored.hash, &stored);
   return &stored;
@@ -101,7 +116,66 @@ State with_updates(const domain::Domain& d, State s, const std::vector<std::pair
   return make_state(d, s->start, std::move(kv));
 }
 
-size_t interned_states() { return table().next_id.load(); }
+size_t interned_states() { return table().next_id.load() - table().collected; }
 void enable_thread_safety() { g_lock = true; }
+
+namespace state_gc {
+
+bool open() {
+  Table& tb = table();
+  if (g_lock || tb.young_from != UINT32_MAX) return false;
+  tb.young_from = tb.next_id.load() + 1;
+  tb.young = 0;
+  return true;
+}
+
+void close() {
+  Table& tb = table();
+  tb.young_from = UINT32_MAX;
+  tb.young = 0;
+  for (Shard& sh : tb.shards) sh.young.clear();
+}
+
+size_t young_count() { return table().young; }
+
+void mark(State s) {
+  if (s->id < table().young_from || s->marked) return;
+  s->marked = true;
+  for (auto& [k, v] : s->kv) {
+    ast::gc::mark(k);
+    ast::gc::mark(v);
+  }
+}
+
+bool dead(State s) { return s->id >= table().young_from && !s->marked; }
+
+size_t sweep() {
+  Table& tb = table();
+  const uint32_t from = tb.young_from;
+  if (from == UINT32_MAX) return 0;
+  size_t freed = 0;
+  for (Shard& sh : tb.shards) {
+    if (sh.young.empty()) continue;
+    sh.set.erase_if([&](const StateNode* n) { return n->id >= from && !n->marked; });
+    size_t keep = 0;
+    for (StateNode* n : sh.young) {
+      if (n->marked) {
+        n->marked = false;
+        sh.young[keep++] = n;
+        continue;
+      }
+      n->id = 0;
+      n->kv.clear();
+      sh.free.push_back(n);
+      ++freed;
+    }
+    sh.young.resize(keep);
+  }
+  tb.young -= freed;
+  tb.collected += freed;
+  return freed;
+}
+
+}  // namespace state_gc
 
 }  // namespace pg::semantics

@@ -17,6 +17,7 @@ struct StateNode {
   std::vector<std::pair<T, T>> kv;  // (fluent key, value), sorted by key id, no defaults
   size_t hash = 0;
   uint32_t id = 0;
+  mutable bool marked = false;  // reachable, during a collection
 };
 using State = const StateNode*;
 
@@ -29,7 +30,20 @@ T value_of(const domain::Domain& d, State s, T key);
 State with_start(State s, Num t);
 // `s` with the given assignments applied simultaneously (later ones win).
 State with_updates(const domain::Domain& d, State s, const std::vector<std::pair<T, T>>& updates);
+// Live interned states (created minus collected).
 size_t interned_states();
+
+// Collection of states no longer used, alongside ast::gc (same rules: states
+// interned while the scope is open are young; sweep frees the unmarked ones).
+namespace state_gc {
+bool open();
+void close();
+size_t young_count();
+// Marks s and the young terms in it.
+void mark(State s);
+bool dead(State s);
+size_t sweep();
+}  // namespace state_gc
 // Enables locking of the state table (before using states from several threads).
 void enable_thread_safety();
 

@@ -1,7 +1,8 @@
 // An open-addressing hash set of pointers for the intern tables: one probe
 // sequence in a flat array, no allocation per element. Elements are never
 // removed. `Hash` gives an element's (cached) hash; `Match(elem, key)` says
-// whether an element is the one looked for.
+// whether an element is the one looked for. Elements are removed only in
+// bulk, by erase_if (the collector's sweep), which rebuilds the table.
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -44,6 +45,31 @@ class FlatSet {
   }
 
   size_t size() const { return size_; }
+
+  // Removes every element for which dead(e) holds and rebuilds the table
+  // at a size fitting the survivors (at most half full, at least 1024).
+  template <class Dead>
+  size_t erase_if(Dead&& dead) {
+    std::vector<P> old = std::move(slots_);
+    std::vector<uint64_t> oldh = std::move(hashes_);
+    size_t keep = 0;
+    for (size_t i = 0; i < old.size(); ++i)
+      if (old[i] && !dead(old[i])) old[keep] = old[i], oldh[keep] = oldh[i], ++keep;
+    size_t removed = size_ - keep;
+    size_t cap = 1024;
+    while (cap < keep * 4) cap *= 2;
+    slots_.assign(cap, nullptr);
+    hashes_.assign(cap, 0);
+    for (size_t i = 0; i < keep; ++i) place(oldh[i], old[i]);
+    size_ = keep;
+    return removed;
+  }
+
+  void clear() {
+    slots_.assign(1024, nullptr);
+    hashes_.assign(1024, 0);
+    size_ = 0;
+  }
 
  private:
   void place(uint64_t h, P e) {

@@ -173,3 +173,37 @@ TEST_CASE("ast: constant folding of arithmetic on numbers", "[ast][subst]") {
   // 0.1 + 0.2 folds to exactly 0.3.
   CHECK(subst1(term("X + 0.2"), X, term("0.1")) == term("0.3"));
 }
+
+TEST_CASE("ast: a collection frees unmarked young terms and keeps marked ones", "[ast][gc]") {
+  T old = compound("gc_old", {atom("gc_a")});
+  REQUIRE(gc::open());
+  CHECK_FALSE(gc::open());  // one scope at a time
+  T keep = compound("gc_keep", {old, num(424242)});
+  T drop = compound("gc_drop", {keep, num(434343)});
+  T inner_kept = num(424242);
+  size_t young = gc::young_count();
+  CHECK(young >= 4);  // gc_keep, gc_drop and the two numbers
+  size_t before = interned_count();
+  gc::mark(keep);
+  CHECK_FALSE(gc::dead(keep));
+  CHECK_FALSE(gc::dead(inner_kept));  // marked through keep
+  CHECK(gc::dead(drop));
+  CHECK_FALSE(gc::dead(old));  // old terms are never dead
+  uint32_t drop_id = drop->id;
+  size_t freed = gc::sweep();
+  CHECK(freed >= 2);  // gc_drop(..) and 434343
+  CHECK(interned_count() == before - freed);
+  // Survivors are still the interned representatives.
+  CHECK(compound("gc_keep", {old, num(424242)}) == keep);
+  CHECK(compound("gc_old", {atom("gc_a")}) == old);
+  // A freed term, made again, is a new term with a new id (its slot may be reused).
+  T again = compound("gc_drop", {keep, num(434343)});
+  CHECK(again->id > drop_id);
+  CHECK(again->arg(0) == keep);
+  CHECK(again->arg(1)->num == Num(434343));
+  CHECK(show(again) == "gc_drop(gc_keep(gc_old(gc_a),424242),434343)");
+  gc::close();
+  // After the scope, everything left is permanent.
+  CHECK_FALSE(gc::is_open());
+  CHECK_FALSE(gc::dead(again));
+}

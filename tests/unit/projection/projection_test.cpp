@@ -362,3 +362,45 @@ TEST_CASE("projection: closed loop of the paper's savePaint", "[projection][clos
   CHECK(r.queries[3].exact == "0");
   CHECK(r.queries[4].exact == "19/20");
 }
+
+TEST_CASE("projection: collecting terms between time points changes no number", "[projection][gc]") {
+  World w(kWalk);
+  REQUIRE(w.ok());
+  PlainStepper st(w.eng());
+  auto starts = starts_for(w, term("walk(20)"));
+  Limits every;
+  every.collect_min = 1;  // collect whenever the young generation has doubled
+  auto o = projection::project_exact<Rational>(st, starts, every);
+  INFO(o.error_message);
+  REQUIRE_FALSE(o.error);
+  CHECK(o.stats.collections >= 10);
+  CHECK(o.stats.collected > 0);
+  // h ~ Binomial(20, 1/2): P(h = 10) = C(20,10)/2^20 = 184756/1048576, P(h = 20) = 1/1048576.
+  std::map<int64_t, Rational> by_h;
+  for (auto& f : o.finals) {
+    CHECK(f.s->start == Num(20));
+    by_h[w.eng().number_value(term("h"), f.s).num()] += f.w;
+  }
+  CHECK(by_h.size() == 21);
+  CHECK(by_h[10] == Rational(184756, 1048576));
+  CHECK(by_h[20] == Rational(1, 1048576));
+  CHECK(by_h[0] == Rational(1, 1048576));
+  // Without collection: the same configurations, transitions and masses.
+  Limits none;
+  none.collect_min = 0;
+  auto o2 = projection::project_exact<Rational>(st, starts, none);
+  REQUIRE_FALSE(o2.error);
+  CHECK(o2.stats.collections == 0);
+  CHECK(o2.stats.configurations == o.stats.configurations);
+  CHECK(o2.stats.transitions == o.stats.transitions);
+  std::map<int64_t, Rational> by_h2;
+  for (auto& f : o2.finals) by_h2[w.eng().number_value(term("h"), f.s).num()] += f.w;
+  CHECK(by_h2 == by_h);
+  // The engine still works on terms made before and after the collections.
+  auto o3 = projection::project_exact<Rational>(st, starts_for(w, term("walk(3)")), every);
+  REQUIRE_FALSE(o3.error);
+  Rational top(0);
+  for (auto& f : o3.finals)
+    if (w.eng().number_value(term("h"), f.s) == Num(3)) top += f.w;
+  CHECK(top == Rational(1, 8));
+}
