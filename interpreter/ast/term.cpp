@@ -2,6 +2,7 @@
 
 #include "support/flat_set.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <deque>
 #include <memory>
@@ -162,6 +163,28 @@ T intern(Kind kind, Sym name, const Num* num, std::span<const T> args) {
   return &n;
 }
 
+// A direct-mapped cache in front of the intern table for compounds of one or
+// two arguments (cons cells, tests, comparisons: most of what the semantics
+// builds and rebuilds). Cleared by a collection's sweep, which may reuse a
+// cached node for another term.
+struct SmallEntry {
+  Sym name = 0;
+  uint32_t arity = 0;
+  T a0 = nullptr, a1 = nullptr;
+  T node = nullptr;
+};
+constexpr size_t kSmallCache = 1 << 12;
+thread_local SmallEntry* small_cache = nullptr;
+SmallEntry& small_slot(Sym f, T a0, T a1) {
+  if (!small_cache) small_cache = new SmallEntry[kSmallCache];
+  uint64_t h = (reinterpret_cast<uintptr_t>(a0) >> 4) * 0x9e3779b97f4a7c15ull ^
+               (reinterpret_cast<uintptr_t>(a1) >> 4) * 0xc2b2ae3d27d4eb4full ^ (uint64_t{f} << 32);
+  return small_cache[(h ^ (h >> 29)) & (kSmallCache - 1)];
+}
+void clear_small_cache() {
+  if (small_cache) std::fill(small_cache, small_cache + kSmallCache, SmallEntry{});
+}
+
 }  // namespace
 
 Sym sym(std::string_view name) {
@@ -304,6 +327,14 @@ T number(const Num& n) { return intern(Kind::Number, 0, &n, {}); }
 T string(std::string_view s) { return intern(Kind::String, sym(s), nullptr, {}); }
 T compound(Sym f, std::span<const T> args) {
   if (args.empty()) return atom(f);
+  if (args.size() <= 2) {
+    T a1 = args.size() == 2 ? args[1] : nullptr;
+    SmallEntry& e = small_slot(f, args[0], a1);
+    if (e.node && e.name == f && e.arity == args.size() && e.a0 == args[0] && e.a1 == a1) return e.node;
+    T n = intern(Kind::Compound, f, nullptr, args);
+    e = SmallEntry{f, static_cast<uint32_t>(args.size()), args[0], a1, n};
+    return n;
+  }
   return intern(Kind::Compound, f, nullptr, args);
 }
 T compound(std::string_view f, std::initializer_list<T> args) {
@@ -400,6 +431,7 @@ size_t sweep() {
   }
   tb.young -= freed;
   tb.collected += freed;
+  if (freed) clear_small_cache();
   return freed;
 }
 

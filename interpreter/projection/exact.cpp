@@ -7,6 +7,7 @@
 #include <unordered_map>
 
 #include "ast/printer.hpp"
+#include "support/flat_map.hpp"
 
 namespace pg::projection {
 
@@ -70,7 +71,12 @@ class Collection {
   }
   Collection(const Collection&) = delete;
   Collection& operator=(const Collection&) = delete;
-  bool due() const { return on_ && ast::gc::young_count() + semantics::state_gc::young_count() > threshold_; }
+  // Due when the young generation outgrew the threshold and the live
+  // configurations (which marking visits) are fewer than the young terms.
+  bool due(uint64_t live) const {
+    size_t young = ast::gc::young_count() + semantics::state_gc::young_count();
+    return on_ && young > threshold_ && young > 2 * live;
+  }
   void mark(const Config& c) {
     ast::gc::mark(c.prog);
     semantics::state_gc::mark(c.s);
@@ -107,26 +113,36 @@ template <class W>
 Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Limits& lim) {
   auto t0 = std::chrono::steady_clock::now();
   Outcome<W> out;
-  using Bucket = std::unordered_map<Config, W, ConfigHash>;
+  // The agenda: the configurations of each later time point, merged. Buckets
+  // of finished time points are kept for reuse (no allocation per time point).
+  using Bucket = support::FlatMap<Config, W, ConfigHash>;
   std::map<Num, Bucket, NumLess> agenda;
+  std::vector<Bucket> spare;
+  auto bucket_at = [&](const Num& t) -> Bucket& {
+    auto it = agenda.find(t);
+    if (it != agenda.end()) return it->second;
+    if (spare.empty()) return agenda.emplace(t, Bucket{}).first->second;
+    Bucket& b = agenda.emplace(t, std::move(spare.back())).first->second;
+    spare.pop_back();
+    return b;
+  };
   std::unordered_map<Config, size_t, ConfigHash> fidx, bidx;
   uint64_t live_agenda = 0;
   for (auto& s : starts) {
-    auto& b = agenda[s.c.s->start];
-    auto [it, fresh] = b.emplace(s.c, weight_from<W>(s.w));
-    if (!fresh) it->second += weight_from<W>(s.w), ++out.stats.merges;
+    auto [e, fresh] = bucket_at(s.c.s->start).emplace(s.c, weight_from<W>(s.w));
+    if (!fresh) e->second += weight_from<W>(s.w), ++out.stats.merges;
     else ++live_agenda;
   }
   const bool track_steps = lim.max_steps.has_value();
   std::vector<Node<W>> nodes;
-  std::unordered_map<Config, int, ConfigHash> index;
+  support::FlatMap<Config, int, ConfigHash> index;
   std::vector<int> order, stack;
   Collection gc(st.collectable(), lim.collect_min);
   try {
     auto last_report = t0;
     uint64_t tick = 0;
     while (!agenda.empty()) {
-      if (gc.due()) {
+      if (gc.due(live_agenda)) {
         nodes.clear();
         index.clear();
         for (auto& [t, b] : agenda)
@@ -151,7 +167,7 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
       index.clear();
       order.clear();
       // Roots, in a deterministic order (by program/state ids).
-      std::vector<std::pair<Config, W>> roots(bucket.begin(), bucket.end());
+      auto& roots = bucket.entries();
       std::sort(roots.begin(), roots.end(), [](auto& a, auto& b) {
         if (a.first.prog->id != b.first.prog->id) return a.first.prog->id < b.first.prog->id;
         if (a.first.s->id != b.first.s->id) return a.first.s->id < b.first.s->id;
@@ -159,7 +175,7 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
         return a.first.steps < b.first.steps;
       });
       auto get = [&](const Config& c) -> int {
-        auto [it, fresh] = index.emplace(c, static_cast<int>(nodes.size()));
+        auto [e, fresh] = index.emplace(c, static_cast<int>(nodes.size()));
         if (fresh) {
           nodes.push_back(Node<W>{});
           nodes.back().key = c;
@@ -167,7 +183,7 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
         } else {
           ++out.stats.merges;
         }
-        return it->second;
+        return e->second;
       };
       for (auto& [c, w] : roots) {
         int i = get(c);
@@ -243,9 +259,9 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
               break;
             }
             Config c = n.res.at;
-            auto [it, fresh] = agenda[n.res.time].emplace(c, n.w);
+            auto [e, fresh] = bucket_at(n.res.time).emplace(c, n.w);
             if (!fresh) {
-              it->second += n.w;
+              e->second += n.w;
               ++out.stats.merges;
             } else {
               ++live_agenda;
@@ -260,6 +276,8 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
             break;
         }
       }
+      bucket.clear();
+      spare.push_back(std::move(bucket));
     }
   } catch (const RuntimeError& e) {
     out.error = true;

@@ -89,7 +89,7 @@ struct Limits {
   // Exact projection collects unused terms and states between time points
   // once this many young ones exist (then whenever their number doubles);
   // 0 turns collection off. Tests set it small to collect at every step.
-  size_t collect_min = size_t{1} << 16;
+  size_t collect_min = 4096;  // small: the live tables then stay in the caches
   // Called about every two seconds of a long exact projection with the model
   // time reached, the live configurations and the seconds so far.
   std::function<void(const Num& model_time, uint64_t live, double seconds)> on_progress;

@@ -25,6 +25,17 @@ T seq(T h, T rest) {
   return ast::compound(names().cons, a);
 }
 
+// Written as arithmetic (a number, start, or an operator): its value is a
+// number or an error, never an atom (so = can compare without interning).
+bool numeric_expr(T t) {
+  switch (t->op) {
+    case Op::Start: case Op::Add: case Op::Sub: case Op::Mul: case Op::Div: case Op::Minus:
+      return true;
+    default:
+      return t->kind == Kind::Number;
+  }
+}
+
 bool values_equal(T a, T b) {
   if (a == b) return true;
   if (a->is_num() && b->is_num()) return a->num == b->num;
@@ -59,6 +70,44 @@ Num Engine::number_value(T t, State s) {
   return v->num;
 }
 
+bool Engine::eval_num(T t, State s, const Num* start, Num& out) {
+  if (t->kind == Kind::Number) {
+    out = t->num;
+    return true;
+  }
+  switch (t->op) {
+    case Op::Start:
+      out = start ? *start : s->start;
+      return true;
+    case Op::Add:
+    case Op::Sub:
+    case Op::Mul:
+    case Op::Div: {
+      Num a, b;
+      if (!eval_num(t->arg(0), s, start, a) || !eval_num(t->arg(1), s, start, b)) return false;
+      if (t->op == Op::Add) out = a + b;
+      else if (t->op == Op::Sub) out = a - b;
+      else if (t->op == Op::Mul) out = a * b;
+      else if (b.is_zero()) return false;
+      else out = a / b;
+      return true;
+    }
+    case Op::Minus: {
+      Num a;
+      if (!eval_num(t->arg(0), s, start, a)) return false;
+      out = -a;
+      return true;
+    }
+    default: {
+      if (t->kind != Kind::Atom && t->kind != Kind::Compound) return false;
+      T v = value_at(t, s, start);
+      if (!v->is_num()) return false;
+      out = v->num;
+      return true;
+    }
+  }
+}
+
 T Engine::value_at(T t, State s, const Num* start) {
   switch (t->kind) {
     case Kind::Number:
@@ -81,6 +130,8 @@ T Engine::value_at(T t, State s, const Num* start) {
     case Op::Sub:
     case Op::Mul:
     case Op::Div: {
+      Num r;
+      if (eval_num(t, s, start, r)) return ast::number(r);
       T a = value_at(t->arg(0), s, start), b = value_at(t->arg(1), s, start);
       if (!a->is_num() || !b->is_num())
         fail(t, "arithmetic on a non-number in '" + show(t) + "' ('" + show(a) + "', '" + show(b) + "')");
@@ -91,6 +142,8 @@ T Engine::value_at(T t, State s, const Num* start) {
       return ast::number(a->num / b->num);
     }
     case Op::Minus: {
+      Num r;
+      if (eval_num(t, s, start, r)) return ast::number(r);
       T a = value_at(t->arg(0), s, start);
       if (!a->is_num()) fail(t, "arithmetic on a non-number in '" + show(t) + "'");
       return ast::number(-a->num);
@@ -146,13 +199,26 @@ bool Engine::holds_at(T f, State s, const Num* start) {
     case Op::Equiv:
       return holds_at(f->arg(0), s, start) == holds_at(f->arg(1), s, start);
     case Op::Eq:
-      return values_equal(value_at(f->arg(0), s, start), value_at(f->arg(1), s, start));
-    case Op::Neq:
-      return !values_equal(value_at(f->arg(0), s, start), value_at(f->arg(1), s, start));
+    case Op::Neq: {
+      Num x, y;
+      bool eq = numeric_expr(f->arg(0)) && numeric_expr(f->arg(1)) && eval_num(f->arg(0), s, start, x) &&
+                        eval_num(f->arg(1), s, start, y)
+                    ? x == y
+                    : values_equal(value_at(f->arg(0), s, start), value_at(f->arg(1), s, start));
+      return f->op == Op::Eq ? eq : !eq;
+    }
     case Op::Lt:
     case Op::Le:
     case Op::Gt:
     case Op::Ge: {
+      Num x, y;
+      if (eval_num(f->arg(0), s, start, x) && eval_num(f->arg(1), s, start, y)) {
+        int c = x.compare(y);
+        if (f->op == Op::Lt) return c < 0;
+        if (f->op == Op::Le) return c <= 0;
+        if (f->op == Op::Gt) return c > 0;
+        return c >= 0;
+      }
       T a = value_at(f->arg(0), s, start), b = value_at(f->arg(1), s, start);
       if (!a->is_num() || !b->is_num())
         fail(f, "cannot compare non-numbers in '" + show(f) + "' ('" + show(a) + "', '" + show(b) + "')");
@@ -537,17 +603,25 @@ bool Engine::final_rec(T p, State s, int depth) {
   return final_rec(expand_call(p), s, depth + 1);
 }
 
-Turn Engine::turn(T prog, State s) { return turn_rec(prog, s, 0); }
+Turn Engine::turn(T prog, State s) {
+  Turn r;
+  turn_rec(prog, s, 0, false, r);
+  return r;
+}
 
-Turn Engine::turn_rec(T p, State s, int depth) {
+// Writes turn(p, s) into r (which starts as a default Turn); sequences and
+// parallel programs rewrite their part's result in place.
+void Engine::turn_rec(T p, State s, int depth, bool not_final, Turn& r) {
   if (depth > kMaxRecursion)
     fail(p, "no progress: program nested more than " + std::to_string(kMaxRecursion) + " levels deep");
-  Turn r;
-  if (final_rec(p, s, 0)) {
-    r.kind = TurnKind::Done;
-    return r;
-  }
   const Names& n = names();
+  // Sequences and conc decide Final from their parts below (the same
+  // evaluations in the same order as Final of the whole, without repeating
+  // them at every level of nesting).
+  if (!not_final && p->op != Op::Cons && p->op != Op::Conc && final_rec(p, s, 0)) {
+    r.kind = TurnKind::Done;
+    return;
+  }
   switch (p->op) {
     case Op::Test: {
       if (holds(p->arg(0), s)) {
@@ -558,7 +632,7 @@ Turn Engine::turn_rec(T p, State s, int depth) {
         r.kind = TurnKind::Wait;
         r.wake = wake(p->arg(0), s);
       }
-      return r;
+      return;
     }
     case Op::Prob: {
       Num pr = number_value(p->arg(0), s);
@@ -566,36 +640,46 @@ Turn Engine::turn_rec(T p, State s, int depth) {
         fail(p, "probability " + pr.to_string() + " of '" + show(p->arg(0)) + "' is outside [0,1]");
       T b = p->arity == 3 ? p->arg(2) : n.t_nil;
       r.kind = TurnKind::Step;
+      r.n = 0;
       if (!pr.is_zero()) r.br[r.n++] = Branch{pr, p->arg(1), s, n.t_tosshead};
       Num q = Num(1) - pr;
       if (!q.is_zero()) r.br[r.n++] = Branch{q, b, s, n.t_tosstail};
-      return r;
+      return;
     }
     case Op::Cons: {
       T h = p->arg(0), rest = p->arg(1);
-      Turn th = turn_rec(h, s, depth + 1);
-      switch (th.kind) {
+      // Final([H|R]) = Final(H) and Final(R); when H is final, turn(H) is DONE.
+      bool fh = final_rec(h, s, 1);
+      if (fh && !not_final && final_rec(rest, s, 1)) {
+        r.kind = TurnKind::Done;
+        return;
+      }
+      if (fh)
+        r.kind = TurnKind::Done;
+      else
+        turn_rec(h, s, depth + 1, true, r);
+      switch (r.kind) {
         case TurnKind::Done:
           r.kind = TurnKind::Silent;
           // [X] is X (see seq): keeps remaining programs canonical so they merge.
           r.prog = rest->op == Op::Cons && rest->arg(1)->op == Op::Nil ? rest->arg(0) : rest;
           if (h->op == Op::Print) r.printed = h;
-          return r;
+          return;
         case TurnKind::Silent:
-          th.prog = seq(th.prog, rest);
-          return th;
+          r.prog = seq(r.prog, rest);
+          return;
         case TurnKind::Step:
-          for (int i = 0; i < th.n; ++i) th.br[i].prog = seq(th.br[i].prog, rest);
-          return th;
+          for (int i = 0; i < r.n; ++i) r.br[i].prog = seq(r.br[i].prog, rest);
+          return;
         case TurnKind::Wait:
-          return th;
+          return;
       }
-      return th;
+      return;
     }
     case Op::If: {
       r.kind = TurnKind::Silent;
       r.prog = holds(p->arg(0), s) ? p->arg(1) : (p->arity == 3 ? p->arg(2) : n.t_nil);
-      return r;
+      return;
     }
     case Op::While: {
       r.kind = TurnKind::Silent;
@@ -606,7 +690,7 @@ Turn Engine::turn_rec(T p, State s, int depth) {
       } else {
         r.prog = n.t_nil;
       }
-      return r;
+      return;
     }
     case Op::Let: {
       T b = p->arg(0);
@@ -614,7 +698,7 @@ Turn Engine::turn_rec(T p, State s, int depth) {
       T v = value(b->arg(1), s);
       r.kind = TurnKind::Silent;
       r.prog = ast::subst1(p->arg(1), b->arg(0)->name, v);
-      return r;
+      return;
     }
     case Op::Foreach: {
       auto it = foreach_cache_.find(p);
@@ -629,53 +713,67 @@ Turn Engine::turn_rec(T p, State s, int depth) {
       }
       r.kind = TurnKind::Silent;
       r.prog = it->second;
-      return r;
+      return;
     }
     case Op::WithPol:
     case Op::Conc: {
       T a = p->arg(0), b = p->arg(1);
-      Turn ta = turn_rec(a, s, depth + 1);
       auto wrap = [&](T x, T y) {
         T args[2] = {x, y};
         return ast::compound(p->name, args);
       };
-      switch (ta.kind) {
+      // Final(conc(A,B)) = Final(A) and Final(B); when A is final, turn(A) is DONE.
+      bool fa = false;
+      if (p->op == Op::Conc) {
+        fa = final_rec(a, s, 1);
+        if (fa && !not_final && final_rec(b, s, 1)) {
+          r.kind = TurnKind::Done;
+          return;
+        }
+      }
+      if (fa)
+        r.kind = TurnKind::Done;
+      else
+        turn_rec(a, s, depth + 1, false, r);
+      switch (r.kind) {
         case TurnKind::Done:
           r.kind = TurnKind::Silent;
           r.prog = b;
-          return r;
+          return;
         case TurnKind::Silent:
-          ta.prog = wrap(ta.prog, b);
-          return ta;
+          r.prog = wrap(r.prog, b);
+          return;
         case TurnKind::Step:
-          for (int i = 0; i < ta.n; ++i) ta.br[i].prog = wrap(ta.br[i].prog, b);
-          return ta;
+          for (int i = 0; i < r.n; ++i) r.br[i].prog = wrap(r.br[i].prog, b);
+          return;
         case TurnKind::Wait:
           break;
       }
-      Turn tb = turn_rec(b, s, depth + 1);
-      switch (tb.kind) {
+      std::optional<Num> wake_a = r.wake;
+      r = Turn{};
+      // Final(withPol(A,B)) = Final(B) was found false above.
+      turn_rec(b, s, depth + 1, p->op == Op::WithPol, r);
+      switch (r.kind) {
         case TurnKind::Done:
           // withPol: unreachable (Final(withPol) = Final(B)); conc: B has ended.
           r.kind = TurnKind::Silent;
           r.prog = a;
-          return r;
+          return;
         case TurnKind::Silent:
-          tb.prog = wrap(a, tb.prog);
-          return tb;
+          r.prog = wrap(a, r.prog);
+          return;
         case TurnKind::Step:
-          for (int i = 0; i < tb.n; ++i) tb.br[i].prog = wrap(a, tb.br[i].prog);
-          return tb;
+          for (int i = 0; i < r.n; ++i) r.br[i].prog = wrap(a, r.br[i].prog);
+          return;
         case TurnKind::Wait:
           break;
       }
-      r.kind = TurnKind::Wait;
-      if (ta.wake && tb.wake) {
-        r.wake = std::min(*ta.wake, *tb.wake, [](const Num& x, const Num& y) { return x < y; });
-      } else {
-        r.wake = ta.wake ? ta.wake : tb.wake;
+      if (wake_a && r.wake) {
+        r.wake = std::min(*wake_a, *r.wake, [](const Num& x, const Num& y) { return x < y; });
+      } else if (wake_a) {
+        r.wake = wake_a;
       }
-      return r;
+      return;
     }
     default:
       break;
@@ -690,11 +788,10 @@ Turn Engine::turn_rec(T p, State s, int depth) {
     } else {
       r.kind = TurnKind::Wait;
     }
-    return r;
+    return;
   }
   r.kind = TurnKind::Silent;
   r.prog = expand_call(p);
-  return r;
 }
 
 // ---------------------------------------------------------------- initial states

@@ -100,9 +100,14 @@ class Engine {
 
  private:
   T value_at(T t, State s, const Num* start);
+  // The numeric value of t without interning intermediate numbers; false
+  // when t is not a number (or an operation would fail: the caller then
+  // takes the general path, which reports the mistake).
+  bool eval_num(T t, State s, const Num* start, Num& out);
   bool holds_at(T f, State s, const Num* start);
   bool final_rec(T prog, State s, int depth);
-  Turn turn_rec(T prog, State s, int depth);
+  // not_final: the caller has found Final(prog, s) false already.
+  void turn_rec(T prog, State s, int depth, bool not_final, Turn& out);
   T fluent_key(T t, State s, const Num* start);
   void collect_thresholds(T f, State s, std::vector<Num>& out);
   bool linear(T e, State s, Num& a, Num& b);

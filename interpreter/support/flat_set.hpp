@@ -24,7 +24,7 @@ inline uint64_t fmix64(uint64_t k) {
 template <class P>
 class FlatSet {
  public:
-  FlatSet() : slots_(1024, nullptr), hashes_(1024, 0) {}
+  FlatSet() : slots_(64, nullptr), hashes_(64, 0) {}
 
   // Finds the element matching `match` with hash h, or nullptr.
   template <class Match>
@@ -47,7 +47,7 @@ class FlatSet {
   size_t size() const { return size_; }
 
   // Removes every element for which dead(e) holds and rebuilds the table
-  // at a size fitting the survivors (at most half full, at least 1024).
+  // at a size fitting the survivors (a quarter full, at least 64 slots).
   template <class Dead>
   size_t erase_if(Dead&& dead) {
     std::vector<P> old = std::move(slots_);
@@ -56,7 +56,7 @@ class FlatSet {
     for (size_t i = 0; i < old.size(); ++i)
       if (old[i] && !dead(old[i])) old[keep] = old[i], oldh[keep] = oldh[i], ++keep;
     size_t removed = size_ - keep;
-    size_t cap = 1024;
+    size_t cap = 64;
     while (cap < keep * 4) cap *= 2;
     slots_.assign(cap, nullptr);
     hashes_.assign(cap, 0);
@@ -66,8 +66,8 @@ class FlatSet {
   }
 
   void clear() {
-    slots_.assign(1024, nullptr);
-    hashes_.assign(1024, 0);
+    slots_.assign(64, nullptr);
+    hashes_.assign(64, 0);
     size_ = 0;
   }
 

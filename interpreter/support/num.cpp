@@ -27,7 +27,7 @@ Num make(i128 n, i128 d) {
     n = -n;
     d = -d;
   }
-  i128 g = gcd128(n, d);
+  i128 g = d == 1 ? 1 : gcd128(n, d);
   if (g > 1) {
     n /= g;
     d /= g;
@@ -55,10 +55,8 @@ Num Num::ratio(int64_t n, int64_t d) {
 
 Num Num::inexact(double v) {
   Num r;
-  r.exact_ = false;
-  r.v_ = v;
-  r.n_ = 0;
-  r.d_ = 1;
+  std::memcpy(&r.n_, &v, sizeof v);
+  r.d_ = 0;
   return r;
 }
 
@@ -111,15 +109,18 @@ std::optional<Num> Num::parse(std::string_view t) {
   return Num::inexact(std::strtod(std::string(t).c_str(), nullptr));
 }
 
-double Num::to_double() const { return exact_ ? static_cast<double>(n_) / static_cast<double>(d_) : v_; }
+double Num::to_double() const { return exact() ? static_cast<double>(n_) / static_cast<double>(d_) : dbl(); }
 
 int Num::sign() const {
-  if (exact_) return n_ > 0 ? 1 : n_ < 0 ? -1 : 0;
-  return v_ > 0 ? 1 : v_ < 0 ? -1 : 0;
+  if (exact()) return n_ > 0 ? 1 : n_ < 0 ? -1 : 0;
+  double v = dbl();
+  return v > 0 ? 1 : v < 0 ? -1 : 0;
 }
 
 Num operator+(const Num& a, const Num& b) {
-  if (a.exact_ && b.exact_) {
+  if (a.exact() && b.exact()) {
+    int64_t r;
+    if (a.d_ == 1 && b.d_ == 1 && !__builtin_add_overflow(a.n_, b.n_, &r) && r != INT64_MIN) return Num(r);
     if (a.d_ == 1 && b.d_ == 1) return make(i128(a.n_) + b.n_, 1);
     return make(i128(a.n_) * b.d_ + i128(b.n_) * a.d_, i128(a.d_) * b.d_);
   }
@@ -127,24 +128,29 @@ Num operator+(const Num& a, const Num& b) {
 }
 Num operator-(const Num& a, const Num& b) { return a + (-b); }
 Num operator*(const Num& a, const Num& b) {
-  if (a.exact_ && b.exact_) return make(i128(a.n_) * b.n_, i128(a.d_) * b.d_);
+  if (a.exact() && b.exact()) {
+    int64_t r;
+    if (a.d_ == 1 && b.d_ == 1 && !__builtin_mul_overflow(a.n_, b.n_, &r) && r != INT64_MIN) return Num(r);
+    return make(i128(a.n_) * b.n_, i128(a.d_) * b.d_);
+  }
   return Num::inexact(a.to_double() * b.to_double());
 }
 Num operator/(const Num& a, const Num& b) {
-  if (a.exact_ && b.exact_ && b.n_ != 0) return make(i128(a.n_) * b.d_, i128(a.d_) * b.n_);
+  if (a.exact() && b.exact() && b.n_ != 0) return make(i128(a.n_) * b.d_, i128(a.d_) * b.n_);
   return Num::inexact(a.to_double() / b.to_double());
 }
 Num Num::operator-() const {
-  if (exact_) {
+  if (exact()) {
     Num r = *this;
     r.n_ = -n_;
     return r;
   }
-  return inexact(-v_);
+  return inexact(-dbl());
 }
 
 int Num::compare(const Num& o) const {
-  if (exact_ && o.exact_) {
+  if (exact() && o.exact()) {
+    if (d_ == 1 && o.d_ == 1) return n_ < o.n_ ? -1 : n_ > o.n_ ? 1 : 0;
     i128 l = i128(n_) * o.d_, r = i128(o.n_) * d_;
     return l < r ? -1 : l > r ? 1 : 0;
   }
@@ -152,27 +158,22 @@ int Num::compare(const Num& o) const {
   return a < b ? -1 : a > b ? 1 : 0;
 }
 
-bool Num::identical(const Num& o) const {
-  if (exact_ != o.exact_) return false;
-  if (exact_) return n_ == o.n_ && d_ == o.d_;
-  return std::memcmp(&v_, &o.v_, sizeof v_) == 0;
-}
+bool Num::identical(const Num& o) const { return n_ == o.n_ && d_ == o.d_; }
 
 size_t Num::hash() const {
-  if (exact_) return std::hash<int64_t>()(n_) * 1000003u ^ std::hash<int64_t>()(d_);
-  uint64_t bits;
-  std::memcpy(&bits, &v_, sizeof bits);
-  return std::hash<uint64_t>()(bits) ^ 0x9e3779b97f4a7c15ull;
+  if (exact()) return std::hash<int64_t>()(n_) * 1000003u ^ std::hash<int64_t>()(d_);
+  return std::hash<uint64_t>()(static_cast<uint64_t>(n_)) ^ 0x9e3779b97f4a7c15ull;
 }
 
 std::string Num::fraction() const {
-  if (!exact_) return to_string();
+  if (!exact()) return to_string();
   if (d_ == 1) return std::to_string(n_);
   return std::to_string(n_) + "/" + std::to_string(d_);
 }
 
 std::string Num::to_string() const {
-  if (!exact_) {
+  if (!exact()) {
+    const double v_ = dbl();
     if (std::isinf(v_)) return v_ > 0 ? "inf" : "-inf";
     char buf[64];
     for (int prec = 1; prec <= 17; ++prec) {

@@ -19,12 +19,15 @@ class Num {
   // Parses an unsigned decimal literal ("10", "0.95", "1e-3") exactly.
   static std::optional<Num> parse(std::string_view text);
 
-  bool exact() const { return exact_; }
+  bool exact() const { return d_ != 0; }
+  // Numerator and denominator of an exact value.
   int64_t num() const { return n_; }
   int64_t den() const { return d_; }
   double to_double() const;
-  bool is_integer() const { return exact_ ? d_ == 1 : v_ == static_cast<double>(static_cast<int64_t>(v_)); }
-  bool is_zero() const { return exact_ ? n_ == 0 : v_ == 0.0; }
+  bool is_integer() const {
+    return exact() ? d_ == 1 : dbl() == static_cast<double>(static_cast<int64_t>(dbl()));
+  }
+  bool is_zero() const { return exact() ? n_ == 0 : dbl() == 0.0; }
   int sign() const;
 
   friend Num operator+(const Num& a, const Num& b);
@@ -53,10 +56,15 @@ class Num {
   std::string fraction() const;
 
  private:
+  // Exact: n_/d_ with d_ >= 1. Inexact: d_ == 0 and n_ holds the bits of the
+  // double (16 bytes in all: numbers sit in every term node and transition).
+  double dbl() const {
+    double v;
+    __builtin_memcpy(&v, &n_, sizeof v);
+    return v;
+  }
   int64_t n_ = 0;
   int64_t d_ = 1;
-  double v_ = 0.0;
-  bool exact_ = true;
 };
 
 }  // namespace pg::support

@@ -1,0 +1,88 @@
+// An open-addressing hash map for the projection drivers' per-time-point
+// tables: entries live in one dense vector in insertion order (so iteration
+// is deterministic and cheap), the table holds their indices. clear() keeps
+// the memory for the next time point unless it has become far too large.
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <utility>
+#include <vector>
+
+#include "support/flat_set.hpp"
+
+namespace pg::support {
+
+template <class K, class V, class Hash, class Eq = std::equal_to<K>>
+class FlatMap {
+ public:
+  using Entry = std::pair<K, V>;
+
+  FlatMap() : slots_(16, 0) {}
+
+  // The entry for k, inserting (k, v) when absent; second: inserted.
+  std::pair<Entry*, bool> emplace(const K& k, V v) {
+    size_t h = Hash()(k);
+    size_t mask = slots_.size() - 1;
+    size_t i = support::fmix64(h) & mask;
+    for (;; i = (i + 1) & mask) {
+      uint32_t e = slots_[i];
+      if (e == 0) break;
+      if (Eq()(entries_[e - 1].first, k)) return {&entries_[e - 1], false};
+    }
+    entries_.emplace_back(k, std::move(v));
+    slots_[i] = static_cast<uint32_t>(entries_.size());
+    if (entries_.size() * 2 > slots_.size()) rehash(slots_.size() * 2);
+    return {&entries_.back(), true};
+  }
+
+  Entry* find(const K& k) {
+    size_t mask = slots_.size() - 1;
+    for (size_t i = support::fmix64(Hash()(k)) & mask;; i = (i + 1) & mask) {
+      uint32_t e = slots_[i];
+      if (e == 0) return nullptr;
+      if (Eq()(entries_[e - 1].first, k)) return &entries_[e - 1];
+    }
+  }
+
+  void clear() {
+    size_t n = entries_.size();
+    entries_.clear();
+    if (slots_.size() > 1024 && n * 8 < slots_.size()) {
+      size_t cap = 16;
+      while (cap < n * 2) cap *= 2;
+      slots_.assign(cap, 0);
+      slots_.shrink_to_fit();
+      if (entries_.capacity() > cap) entries_.shrink_to_fit();
+    } else {
+      std::fill(slots_.begin(), slots_.end(), 0);
+    }
+  }
+
+  size_t size() const { return entries_.size(); }
+  bool empty() const { return entries_.empty(); }
+  Entry& at_index(size_t i) { return entries_[i]; }
+  typename std::vector<Entry>::iterator begin() { return entries_.begin(); }
+  typename std::vector<Entry>::iterator end() { return entries_.end(); }
+  typename std::vector<Entry>::const_iterator begin() const { return entries_.begin(); }
+  typename std::vector<Entry>::const_iterator end() const { return entries_.end(); }
+  std::vector<Entry>& entries() { return entries_; }
+  // Bytes held (for --stats estimates).
+  size_t bytes() const { return entries_.capacity() * sizeof(Entry) + slots_.capacity() * sizeof(uint32_t); }
+
+ private:
+  void rehash(size_t cap) {
+    slots_.assign(cap, 0);
+    size_t mask = cap - 1;
+    for (size_t e = 0; e < entries_.size(); ++e) {
+      size_t i = support::fmix64(Hash()(entries_[e].first)) & mask;
+      while (slots_[i]) i = (i + 1) & mask;
+      slots_[i] = static_cast<uint32_t>(e + 1);
+    }
+  }
+
+  std::vector<Entry> entries_;
+  std::vector<uint32_t> slots_;
+};
+
+}  // namespace pg::support
