@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstdio>
+#include <cstdlib>
 #include <deque>
 #include <memory>
 #include <mutex>
@@ -71,29 +73,97 @@ struct ArgArena {
   }
 };
 
-// The intern table is split into shards by hash so that sampling threads
-// rarely wait for each other.
-constexpr size_t kShards = 64;
-struct Shard {
-  std::mutex m;
+// Storage for interned nodes: the lookup set, the nodes, their argument
+// arrays, and for collection the young nodes (in creation order), freed node
+// slots and freed argument arrays by arity (longer ones are not reused).
+struct Store {
   support::FlatSet<const Node*> set;
   std::deque<Node> nodes;
   ArgArena args;
-  // Collection: young nodes (in creation order), freed node slots and freed
-  // argument arrays by arity (arrays longer than kFreeArity are not reused).
   std::vector<Node*> young;
   std::vector<Node*> free_nodes;
   static constexpr size_t kFreeArity = 8;
   std::vector<T*> free_args[kFreeArity + 1];
+
+  Node* alloc(Kind kind, Sym name, const Num* num, std::span<const T> a, size_t hash, uint32_t id) {
+    Node* slot;
+    if (!free_nodes.empty()) {
+      slot = free_nodes.back();
+      free_nodes.pop_back();
+      *slot = Node{};
+    } else {
+      slot = &nodes.emplace_back();
+    }
+    Node& n = *slot;
+    n.kind = kind;
+    n.name = name;
+    if (num) n.num = *num;
+    n.arity = static_cast<uint32_t>(a.size());
+    n.hash = hash;
+    n.id = id;
+    n.ground = kind != Kind::Var;
+    n.depth = 1;
+    if (!a.empty()) {
+      T* block;
+      if (a.size() <= kFreeArity && !free_args[a.size()].empty()) {
+        block = free_args[a.size()].back();
+        free_args[a.size()].pop_back();
+      } else {
+        block = args.alloc(a.size());
+      }
+      for (size_t i = 0; i < a.size(); ++i) {
+        block[i] = a[i];
+        n.ground = n.ground && a[i]->ground;
+        n.depth = std::max(n.depth, a[i]->depth + 1);
+      }
+      n.args_ = block;
+    } else {
+      n.args_ = nullptr;
+    }
+    return slot;
+  }
+
+  // Frees the young nodes (id >= from) that are not marked; clears marks.
+  size_t sweep(uint32_t from) {
+    if (young.empty()) return 0;
+    set.erase_if([&](const Node* n) { return n->id >= from && !n->marked; });
+    size_t keep = 0, freed = 0;
+    for (Node* n : young) {
+      if (n->marked) {
+        n->marked = false;
+        young[keep++] = n;
+        continue;
+      }
+      if (n->arity > 0 && n->arity <= kFreeArity) free_args[n->arity].push_back(const_cast<T*>(n->args_));
+      n->id = 0;  // a freed slot is not young (and is never found: it left the set)
+      free_nodes.push_back(n);
+      ++freed;
+    }
+    young.resize(keep);
+    return freed;
+  }
+};
+
+// The shared intern table is split into shards by hash so that threads
+// (when enabled) rarely wait for each other.
+constexpr size_t kShards = 64;
+struct Shard {
+  std::mutex m;
+  Store store;
+};
+// A young generation: the first id in it (UINT32_MAX: no collection scope
+// open), and counts.
+struct Gen {
+  uint32_t young_from = UINT32_MAX;
+  size_t young = 0, collected = 0;
 };
 struct Table {
   Shard shards[kShards];
   std::atomic<uint32_t> next_id{0};
   std::mutex loc_m;
   std::unordered_map<const Node*, support::Loc> locs;
-  // First id of the young generation; UINT32_MAX when no collection scope is open.
-  uint32_t young_from = UINT32_MAX;
-  size_t young = 0, collected = 0;
+  Gen gen;
+  std::atomic<int> privates{0};  // worker threads with a private generation
 };
 // Never destroyed: terms are referenced until the process ends.
 Table& table() {
@@ -101,66 +171,60 @@ Table& table() {
   return *t;
 }
 
+// A worker thread's private terms (see private_begin in term.hpp): looked up
+// after the frozen shared table, never seen by other threads.
+struct Private {
+  Store store;
+  uint32_t next_id = 0;
+  Gen gen;
+};
+thread_local Private* tl_private = nullptr;
+
 Op classify(Kind kind, Sym name, size_t arity);
 
 T intern(Kind kind, Sym name, const Num* num, std::span<const T> args) {
   Table& tb = table();
   Key k{kind, name, num, args, key_hash(kind, name, num, args)};
   auto match = [&](const Node* n) { return node_matches(n, k); };
+  Shard& sh = tb.shards[k.hash >> 58];
+  if (Private* pv = tl_private) {
+    // The shared table is frozen while private generations exist: no lock.
+    if (const Node* found = sh.store.set.find(k.hash, match)) return found;
+    if (const Node* found = pv->store.set.find(k.hash, match)) return found;
+    Node* n = pv->store.alloc(kind, name, num, args, k.hash, ++pv->next_id);
+    n->op = classify(kind, name, args.size());
+    if (n->id >= pv->gen.young_from) {
+      pv->store.young.push_back(n);
+      ++pv->gen.young;
+    }
+    pv->store.set.insert(n->hash, n);
+    return n;
+  }
   // With threads, each thread first asks its own cache of terms it has seen
-  // (no lock: terms are immutable and never freed).
+  // (no lock: shared terms are immutable and never freed while threads run).
   thread_local support::FlatSet<const Node*> seen;
   if (g_threads)
     if (const Node* found = seen.find(k.hash, match)) return found;
-  Shard& sh = tb.shards[k.hash >> 58];
   std::unique_lock<std::mutex> lock(sh.m, std::defer_lock);
   if (g_threads) lock.lock();
-  if (const Node* found = sh.set.find(k.hash, match)) {
+  if (const Node* found = sh.store.set.find(k.hash, match)) {
     if (g_threads) seen.insert(k.hash, found);
     return found;
   }
-  Node* slot;
-  if (!sh.free_nodes.empty()) {
-    slot = sh.free_nodes.back();
-    sh.free_nodes.pop_back();
-    *slot = Node{};
-  } else {
-    slot = &sh.nodes.emplace_back();
+  if (tb.privates.load(std::memory_order_relaxed) > 0) {
+    // A thread without a private generation changing the frozen table: a bug.
+    std::fprintf(stderr, "pgolog: internal error: a term was created outside the workers' private generations\n");
+    std::abort();
   }
-  Node& n = *slot;
-  n.kind = kind;
-  n.name = name;
-  if (num) n.num = *num;
-  n.arity = static_cast<uint32_t>(args.size());
-  n.hash = k.hash;
-  n.id = tb.next_id.fetch_add(1, std::memory_order_relaxed) + 1;
-  n.ground = kind != Kind::Var;
-  n.depth = 1;
-  if (!args.empty()) {
-    T* block;
-    if (args.size() <= Shard::kFreeArity && !sh.free_args[args.size()].empty()) {
-      block = sh.free_args[args.size()].back();
-      sh.free_args[args.size()].pop_back();
-    } else {
-      block = sh.args.alloc(args.size());
-    }
-    for (size_t i = 0; i < args.size(); ++i) {
-      block[i] = args[i];
-      n.ground = n.ground && args[i]->ground;
-      n.depth = std::max(n.depth, args[i]->depth + 1);
-    }
-    n.args_ = block;
-  } else {
-    n.args_ = nullptr;
+  Node* n = sh.store.alloc(kind, name, num, args, k.hash, tb.next_id.fetch_add(1, std::memory_order_relaxed) + 1);
+  n->op = classify(kind, name, args.size());
+  if (n->id >= tb.gen.young_from) {
+    sh.store.young.push_back(n);
+    ++tb.gen.young;
   }
-  n.op = classify(kind, name, args.size());
-  if (n.id >= tb.young_from) {
-    sh.young.push_back(&n);
-    ++tb.young;
-  }
-  sh.set.insert(n.hash, &n);
-  if (g_threads) seen.insert(n.hash, &n);
-  return &n;
+  sh.store.set.insert(n->hash, n);
+  if (g_threads) seen.insert(n->hash, n);
+  return n;
 }
 
 // A direct-mapped cache in front of the intern table for compounds of one or
@@ -364,30 +428,41 @@ bool list_elems(T t, std::vector<T>& out) {
   return t->is_atom(n.nil);
 }
 
-size_t interned_count() { return table().next_id.load() - table().collected; }
+size_t interned_count() {
+  if (Private* pv = tl_private) return pv->store.set.size();
+  return table().next_id.load() - table().gen.collected;
+}
 
 namespace gc {
+namespace {
+Gen& gen() { return tl_private ? tl_private->gen : table().gen; }
+uint32_t next_id() { return tl_private ? tl_private->next_id : table().next_id.load(); }
+}  // namespace
 
 bool open() {
-  Table& tb = table();
-  if (g_threads || tb.young_from != UINT32_MAX) return false;
-  tb.young_from = tb.next_id.load() + 1;
-  tb.young = 0;
+  Gen& g = gen();
+  if ((g_threads && !tl_private) || g.young_from != UINT32_MAX) return false;
+  g.young_from = next_id() + 1;
+  g.young = 0;
   return true;
 }
 
 void close() {
-  Table& tb = table();
-  tb.young_from = UINT32_MAX;
-  tb.young = 0;
-  for (Shard& sh : tb.shards) sh.young.clear();
+  Gen& g = gen();
+  g.young_from = UINT32_MAX;
+  g.young = 0;
+  if (Private* pv = tl_private) {
+    pv->store.young.clear();
+  } else {
+    for (Shard& sh : table().shards) sh.store.young.clear();
+  }
 }
 
-bool is_open() { return table().young_from != UINT32_MAX; }
-size_t young_count() { return table().young; }
+bool is_open() { return gen().young_from != UINT32_MAX; }
+size_t young_count() { return gen().young; }
 
 void mark(T t) {
-  const uint32_t from = table().young_from;
+  const uint32_t from = gen().young_from;
   if (t->id < from || t->marked) return;
   thread_local std::vector<T> stack;
   stack.push_back(t);
@@ -405,40 +480,47 @@ void mark(T t) {
   }
 }
 
-bool dead(T t) { return t->id >= table().young_from && !t->marked; }
+bool dead(T t) { return t->id >= gen().young_from && !t->marked; }
 
 size_t sweep() {
-  Table& tb = table();
-  const uint32_t from = tb.young_from;
+  Gen& g = gen();
+  const uint32_t from = g.young_from;
   if (from == UINT32_MAX) return 0;
   size_t freed = 0;
-  for (Shard& sh : tb.shards) {
-    if (sh.young.empty()) continue;
-    sh.set.erase_if([&](const Node* n) { return n->id >= from && !n->marked; });
-    size_t keep = 0;
-    for (Node* n : sh.young) {
-      if (n->marked) {
-        n->marked = false;
-        sh.young[keep++] = n;
-        continue;
-      }
-      if (n->arity > 0 && n->arity <= Shard::kFreeArity) sh.free_args[n->arity].push_back(const_cast<T*>(n->args_));
-      n->id = 0;  // a freed slot is not young (and is never found: it left the set)
-      sh.free_nodes.push_back(n);
-      ++freed;
-    }
-    sh.young.resize(keep);
+  if (Private* pv = tl_private) {
+    freed = pv->store.sweep(from);
+  } else {
+    for (Shard& sh : table().shards) freed += sh.store.sweep(from);
   }
-  tb.young -= freed;
-  tb.collected += freed;
+  g.young -= freed;
+  g.collected += freed;
   if (freed) clear_small_cache();
   return freed;
 }
 
-size_t collected_count() { return table().collected; }
+size_t collected_count() { return gen().collected; }
 
 }  // namespace gc
 void enable_thread_safety() { g_threads = true; }
+
+void private_begin() {
+  if (tl_private) return;
+  Table& tb = table();
+  tl_private = new Private;
+  tl_private->next_id = tb.next_id.load();
+  tb.privates.fetch_add(1);
+  clear_small_cache();
+}
+
+void private_end() {
+  if (!tl_private) return;
+  clear_small_cache();
+  delete tl_private;
+  tl_private = nullptr;
+  table().privates.fetch_sub(1);
+}
+
+bool in_private() { return tl_private != nullptr; }
 
 support::Loc loc_of(T t) {
   Table& tb = table();

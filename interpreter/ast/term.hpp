@@ -147,6 +147,17 @@ size_t sweep();
 size_t collected_count();
 }  // namespace gc
 
+// Private generations for worker threads. Between private_begin() and
+// private_end() the calling thread interns new terms into a table of its own
+// (no locks, no other thread sees them); the shared table is frozen: every
+// thread that creates terms meanwhile must have a private generation. The
+// gc:: functions then act on the thread's private terms. private_end()
+// frees them all: no private term may outlive it (drivers hand back only
+// numbers and strings).
+void private_begin();
+void private_end();
+bool in_private();
+
 // Source location where a term was first read (unknown for computed terms).
 support::Loc loc_of(T t);
 void set_loc(T t, support::Loc loc);  // keeps the first one recorded

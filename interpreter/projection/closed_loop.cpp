@@ -170,10 +170,6 @@ Report project_exact_threads(const domain::Domain& d, const std::vector<std::pai
                              bool closed, const Limits& lim, const std::vector<QuerySpec>& qs, unsigned threads,
                              bool exact) {
   auto t0 = std::chrono::steady_clock::now();
-  if (threads > 1) {
-    ast::enable_thread_safety();
-    semantics::enable_thread_safety();
-  }
   std::vector<Sums<W>> parts(init.size());
   std::atomic<size_t> next{0};
   std::mutex em;
@@ -182,6 +178,9 @@ Report project_exact_threads(const domain::Domain& d, const std::vector<std::pai
   Limits l = lim;
   l.on_progress = nullptr;
   auto work = [&] {
+    // Each worker interns into its own generation (no locks; freed at the end:
+    // only the numeric sums leave the worker).
+    semantics::PrivateGeneration private_generation;
     semantics::Engine e(d);
     belief::Updater<W> u(e);
     for (;;) {

@@ -54,6 +54,9 @@ void worker(const domain::Domain& d, const std::vector<std::pair<Num, State>>& i
             const std::vector<QuerySpec>& qs, const std::vector<bool>& is_prob, const SampleOptions& opt,
             std::atomic<uint64_t>& next, Acc& acc, std::string& error, support::Loc& eloc, std::mutex& em,
             std::atomic<uint64_t>& done) {
+  // Every worker interns into its own generation: no locks, and in plain
+  // projection the terms of finished runs are collected between runs.
+  semantics::PrivateGeneration private_generation;
   semantics::Engine e(d);
   belief::Updater<double> u(e);
   std::unique_ptr<Stepper> st;
@@ -71,8 +74,23 @@ void worker(const domain::Domain& d, const std::vector<std::pair<Num, State>>& i
   acc.sum.assign(qs.size(), 0);
   acc.sum2.assign(qs.size(), 0);
   acc.count.assign(qs.size(), 0);
+  const bool collect = !opt.closed_loop && ast::gc::open() && semantics::state_gc::open();
+  size_t threshold = lim.collect_min ? lim.collect_min : SIZE_MAX;
+  auto young = [] { return ast::gc::young_count() + semantics::state_gc::young_count(); };
   try {
     for (;;) {
+      if (collect && young() > threshold) {
+        // Between runs only the starting configurations are live.
+        for (auto& s0 : starts) {
+          ast::gc::mark(s0.c.prog);
+          semantics::state_gc::mark(s0.c.s);
+        }
+        e.prune_dead();
+        acc.stats.collected += semantics::state_gc::sweep();
+        acc.stats.collected += ast::gc::sweep();
+        ++acc.stats.collections;
+        threshold = std::max<size_t>(lim.collect_min, 2 * young());
+      }
       uint64_t i = next.fetch_add(1);
       if (i >= opt.samples) break;
       std::mt19937_64 g(mix_seed(opt.seed, i));
@@ -152,10 +170,6 @@ void worker(const domain::Domain& d, const std::vector<std::pair<Num, State>>& i
 Report project_sampled(const domain::Domain& d, const std::vector<std::pair<Num, State>>& init, T prog,
                        const Limits& lim, const std::vector<QuerySpec>& qs, const SampleOptions& opt) {
   auto t0 = std::chrono::steady_clock::now();
-  if (opt.threads > 1) {
-    ast::enable_thread_safety();
-    semantics::enable_thread_safety();
-  }
   std::vector<bool> is_prob;
   for (auto& q : qs) is_prob.push_back(check::is_formula(d, q.expr));
   std::atomic<uint64_t> next{0}, done{0};
@@ -199,6 +213,8 @@ Report project_sampled(const domain::Domain& d, const std::vector<std::pair<Num,
     all.cut += a.cut;
     all.stats.configurations += a.stats.configurations;
     all.stats.transitions += a.stats.transitions;
+    all.stats.collected += a.stats.collected;
+    all.stats.collections += a.stats.collections;
     for (size_t q = 0; q < qs.size(); ++q) {
       all.hits[q] += a.hits[q];
       all.sum[q] += a.sum[q];

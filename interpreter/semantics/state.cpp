@@ -19,24 +19,73 @@ struct Eq {
   }
 };
 
-constexpr size_t kShards = 32;
-struct Shard {
-  std::mutex m;
+// State storage: lookup set, nodes, and for collection the young states
+// and freed slots.
+struct Store {
   support::FlatSet<const StateNode*> set;
   std::deque<StateNode> nodes;
   std::vector<StateNode*> young, free;
+
+  StateNode* alloc(StateNode&& n) {
+    StateNode* slot;
+    if (!free.empty()) {
+      slot = free.back();
+      free.pop_back();
+      *slot = std::move(n);
+    } else {
+      slot = &nodes.emplace_back(std::move(n));
+    }
+    slot->marked = false;
+    return slot;
+  }
+
+  size_t sweep(uint32_t from) {
+    if (young.empty()) return 0;
+    set.erase_if([&](const StateNode* n) { return n->id >= from && !n->marked; });
+    size_t keep = 0, freed = 0;
+    for (StateNode* n : young) {
+      if (n->marked) {
+        n->marked = false;
+        young[keep++] = n;
+        continue;
+      }
+      n->id = 0;
+      n->kv.clear();
+      free.push_back(n);
+      ++freed;
+    }
+    young.resize(keep);
+    return freed;
+  }
+};
+
+constexpr size_t kShards = 32;
+struct Shard {
+  std::mutex m;
+  Store store;
+};
+struct Gen {
+  uint32_t young_from = UINT32_MAX;
+  size_t young = 0, collected = 0;
 };
 struct Table {
   Shard shards[kShards];
   std::atomic<uint32_t> next_id{0};
-  uint32_t young_from = UINT32_MAX;
-  size_t young = 0, collected = 0;
+  Gen gen;
 };
 Table& table() {
   static Table* t = new Table;  // never destroyed: states live until exit
   return *t;
 }
 bool g_lock = false;
+
+// A worker thread's private states (see ast::private_begin).
+struct Private {
+  Store store;
+  uint32_t next_id = 0;
+  Gen gen;
+};
+thread_local Private* tl_private = nullptr;
 
 State intern(StateNode&& n) {
   n.hash = n.start.hash();
@@ -45,34 +94,37 @@ State intern(StateNode&& n) {
   Table& tb = table();
   Eq eq;
   auto match = [&](const StateNode* x) { return eq(x, &n); };
+  Shard& sh = tb.shards[n.hash >> 59];
+  if (Private* pv = tl_private) {
+    if (const StateNode* f = sh.store.set.find(n.hash, match)) return f;  // frozen: no lock
+    if (const StateNode* f = pv->store.set.find(n.hash, match)) return f;
+    StateNode* slot = pv->store.alloc(std::move(n));
+    slot->id = ++pv->next_id;
+    if (slot->id >= pv->gen.young_from) {
+      pv->store.young.push_back(slot);
+      ++pv->gen.young;
+    }
+    pv->store.set.insert(slot->hash, slot);
+    return slot;
+  }
   thread_local support::FlatSet<const StateNode*> seen;  // lock-free first look (threads)
   if (g_lock)
     if (const StateNode* f = seen.find(n.hash, match)) return f;
-  Shard& sh = tb.shards[n.hash >> 59];
   std::unique_lock<std::mutex> lock(sh.m, std::defer_lock);
   if (g_lock) lock.lock();
-  if (const StateNode* f = sh.set.find(n.hash, match)) {
+  if (const StateNode* f = sh.store.set.find(n.hash, match)) {
     if (g_lock) seen.insert(n.hash, f);
     return f;
   }
-  StateNode* slot;
-  if (!sh.free.empty()) {
-    slot = sh.free.back();
-    sh.free.pop_back();
-    *slot = std::move(n);
-  } else {
-    slot = &sh.nodes.emplace_back(std::move(n));
+  StateNode* slot = sh.store.alloc(std::move(n));
+  slot->id = tb.next_id.fetch_add(1, std::memory_order_relaxed) + 1;
+  if (slot->id >= tb.gen.young_from) {
+    sh.store.young.push_back(slot);
+    ++tb.gen.young;
   }
-  StateNode& stored = *slot;
-  stored.marked = false;
-  stored.id = tb.next_id.fetch_add(1, std::memory_order_relaxed) + 1;
-  if (stored.id >= tb.young_from) {
-    sh.young.push_back(slot);
-    ++tb.young;
-  }
-  sh.set.insert(stored.hash, &stored);
-  if (g_lock) seen.insert(stored.hash, &stored);
-  return &stored;
+  sh.store.set.insert(slot->hash, slot);
+  if (g_lock) seen.insert(slot->hash, slot);
+  return slot;
 }
 
 bool key_less(const std::pair<T, T>& a, const std::pair<T, T>& b) { return a.first->id < b.first->id; }
@@ -116,30 +168,51 @@ State with_updates(const domain::Domain& d, State s, const std::vector<std::pair
   return make_state(d, s->start, std::move(kv));
 }
 
-size_t interned_states() { return table().next_id.load() - table().collected; }
+size_t interned_states() {
+  if (Private* pv = tl_private) return pv->store.set.size();
+  return table().next_id.load() - table().gen.collected;
+}
 void enable_thread_safety() { g_lock = true; }
 
+void private_begin() {
+  if (tl_private) return;
+  tl_private = new Private;
+  tl_private->next_id = table().next_id.load();
+}
+
+void private_end() {
+  delete tl_private;
+  tl_private = nullptr;
+}
+
 namespace state_gc {
+namespace {
+Gen& gen() { return tl_private ? tl_private->gen : table().gen; }
+}  // namespace
 
 bool open() {
-  Table& tb = table();
-  if (g_lock || tb.young_from != UINT32_MAX) return false;
-  tb.young_from = tb.next_id.load() + 1;
-  tb.young = 0;
+  Gen& g = gen();
+  if ((g_lock && !tl_private) || g.young_from != UINT32_MAX) return false;
+  g.young_from = (tl_private ? tl_private->next_id : table().next_id.load()) + 1;
+  g.young = 0;
   return true;
 }
 
 void close() {
-  Table& tb = table();
-  tb.young_from = UINT32_MAX;
-  tb.young = 0;
-  for (Shard& sh : tb.shards) sh.young.clear();
+  Gen& g = gen();
+  g.young_from = UINT32_MAX;
+  g.young = 0;
+  if (tl_private) {
+    tl_private->store.young.clear();
+  } else {
+    for (Shard& sh : table().shards) sh.store.young.clear();
+  }
 }
 
-size_t young_count() { return table().young; }
+size_t young_count() { return gen().young; }
 
 void mark(State s) {
-  if (s->id < table().young_from || s->marked) return;
+  if (s->id < gen().young_from || s->marked) return;
   s->marked = true;
   for (auto& [k, v] : s->kv) {
     ast::gc::mark(k);
@@ -147,32 +220,20 @@ void mark(State s) {
   }
 }
 
-bool dead(State s) { return s->id >= table().young_from && !s->marked; }
+bool dead(State s) { return s->id >= gen().young_from && !s->marked; }
 
 size_t sweep() {
-  Table& tb = table();
-  const uint32_t from = tb.young_from;
+  Gen& g = gen();
+  const uint32_t from = g.young_from;
   if (from == UINT32_MAX) return 0;
   size_t freed = 0;
-  for (Shard& sh : tb.shards) {
-    if (sh.young.empty()) continue;
-    sh.set.erase_if([&](const StateNode* n) { return n->id >= from && !n->marked; });
-    size_t keep = 0;
-    for (StateNode* n : sh.young) {
-      if (n->marked) {
-        n->marked = false;
-        sh.young[keep++] = n;
-        continue;
-      }
-      n->id = 0;
-      n->kv.clear();
-      sh.free.push_back(n);
-      ++freed;
-    }
-    sh.young.resize(keep);
+  if (tl_private) {
+    freed = tl_private->store.sweep(from);
+  } else {
+    for (Shard& sh : table().shards) freed += sh.store.sweep(from);
   }
-  tb.young -= freed;
-  tb.collected += freed;
+  g.young -= freed;
+  g.collected += freed;
   return freed;
 }
 

@@ -33,6 +33,27 @@ State with_updates(const domain::Domain& d, State s, const std::vector<std::pair
 // Live interned states (created minus collected).
 size_t interned_states();
 
+// A private generation of states for a worker thread, alongside
+// ast::private_begin (same rules).
+void private_begin();
+void private_end();
+
+// Both private generations (terms and states) for the lifetime of a worker;
+// declare it before the worker's Engine so that it ends last.
+class PrivateGeneration {
+ public:
+  PrivateGeneration() {
+    ast::private_begin();
+    private_begin();
+  }
+  ~PrivateGeneration() {
+    private_end();
+    ast::private_end();
+  }
+  PrivateGeneration(const PrivateGeneration&) = delete;
+  PrivateGeneration& operator=(const PrivateGeneration&) = delete;
+};
+
 // Collection of states no longer used, alongside ast::gc (same rules: states
 // interned while the scope is open are young; sweep frees the unmarked ones).
 namespace state_gc {

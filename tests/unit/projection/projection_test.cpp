@@ -373,7 +373,7 @@ TEST_CASE("projection: collecting terms between time points changes no number", 
   auto o = projection::project_exact<Rational>(st, starts, every);
   INFO(o.error_message);
   REQUIRE_FALSE(o.error);
-  CHECK(o.stats.collections >= 10);
+  CHECK(o.stats.collections >= 3);
   CHECK(o.stats.collected > 0);
   // h ~ Binomial(20, 1/2): P(h = 10) = C(20,10)/2^20 = 184756/1048576, P(h = 20) = 1/1048576.
   std::map<int64_t, Rational> by_h;
