@@ -13,6 +13,16 @@
 #include <stdexcept>
 #include <unordered_set>
 
+#if defined(__SANITIZE_ADDRESS__)
+#include <sanitizer/asan_interface.h>
+// Freed nodes are poisoned so that a use of a collected term is reported.
+#define PG_POISON(p, n) ASAN_POISON_MEMORY_REGION((p), (n))
+#define PG_UNPOISON(p, n) ASAN_UNPOISON_MEMORY_REGION((p), (n))
+#else
+#define PG_POISON(p, n) ((void)(p), (void)(n))
+#define PG_UNPOISON(p, n) ((void)(p), (void)(n))
+#endif
+
 namespace pg::ast {
 namespace {
 
@@ -90,6 +100,7 @@ struct Store {
     if (!free_nodes.empty()) {
       slot = free_nodes.back();
       free_nodes.pop_back();
+      PG_UNPOISON(slot, sizeof(Node));
       *slot = Node{};
     } else {
       slot = &nodes.emplace_back();
@@ -108,6 +119,7 @@ struct Store {
       if (a.size() <= kFreeArity && !free_args[a.size()].empty()) {
         block = free_args[a.size()].back();
         free_args[a.size()].pop_back();
+        PG_UNPOISON(block, a.size() * sizeof(T));
       } else {
         block = args.alloc(a.size());
       }
@@ -134,9 +146,13 @@ struct Store {
         young[keep++] = n;
         continue;
       }
-      if (n->arity > 0 && n->arity <= kFreeArity) free_args[n->arity].push_back(const_cast<T*>(n->args_));
+      if (n->arity > 0 && n->arity <= kFreeArity) {
+        free_args[n->arity].push_back(const_cast<T*>(n->args_));
+        PG_POISON(n->args_, n->arity * sizeof(T));
+      }
       n->id = 0;  // a freed slot is not young (and is never found: it left the set)
       free_nodes.push_back(n);
+      PG_POISON(n, sizeof(Node));
       ++freed;
     }
     young.resize(keep);
