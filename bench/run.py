@@ -120,20 +120,29 @@ def main():
         est = query(sd, "inspectionsMade")["value"]
         row("savePaint closed loop", "3 inspections", s, doc["stats"]["transitions"] / max(s, 1e-9),
             nd["stats"]["seconds"], nd["stats"]["seconds"] / max(s, 1e-9), sd["stats"]["seconds"],
-            f"E[insp] {est:.4f} vs 2.433", sd["stats"]["seconds"], sd2["stats"]["seconds"])
+            f"E[insp] {est:.4f} vs 2.433", sd["stats"]["seconds"], sd2["stats"]["seconds"],
+            f"sampling speed-up {sd['stats']['seconds'] / max(sd2['stats']['seconds'], 1e-9):.2f}x")
     else:
         row("savePaint closed loop", "", note=e or ne or se or se2)
 
-    # 3. many objects: exact blows up as 3^N, sampling takes over.
-    for n in ([4, 6] if a.quick else [6, 8, 10]):
+    # 3. many objects: exact blows up as 3^N, sampling takes over. Memory per
+    # live configuration: (peak resident set - that of a trivial projection)
+    # / peak configurations.
+    base, _, _ = project(exe, coin_file(tmp, 1), [])
+    base_kb = base["stats"]["peak_memory_kb"] if base else 0
+    for n in ([4, 6] if a.quick else [6, 8, 10, 11]):
         doc, dt, e = project(exe, widgets_file(tmp, n), [])
         if e:
             row("widgets exact", f"N={n}", note=e)
             continue
-        s = doc["stats"]["seconds"]
+        st = doc["stats"]
+        s = st["seconds"]
         v = query(doc, "allDetected")["value"]
-        row("widgets exact", f"N={n}", s, doc["stats"]["transitions"] / max(s, 1e-9),
-            err=f"P(all) {v:.6f} = 0.97^{n} {0.97 ** n:.6f}", note=f"{doc['stats']['configurations']} configs")
+        per = (st["peak_memory_kb"] - base_kb) * 1024 / max(st["peak_configurations"], 1)
+        row("widgets exact", f"N={n}", s, st["transitions"] / max(s, 1e-9),
+            err=f"P(all) {v:.6f} = 0.97^{n} {0.97 ** n:.6f}",
+            note=f"{st['configurations']} configs, peak {st['peak_configurations']} live, "
+                 f"{st['peak_memory_kb'] // 1024} MiB, {per:.0f} B/live config")
     # exact with threads: one initial situation per task, 1 vs 2 threads.
     n = 6 if a.quick else 9
     path = widgets_file(tmp, n)
@@ -149,7 +158,7 @@ def main():
     path = widgets_file(tmp, n)
     doc, dt, e = project(exe, path, ["--max-configs", "2000000"], timeout=900)
     exact_note = e if e else f"exact {doc['stats']['seconds']:.1f}s"
-    samples = "20000"
+    samples = "20000" if a.quick else "100000"
     s1, t1, e1 = project(exe, path, ["--samples", samples, "--seed", "7"])
     s2, t2, e2 = project(exe, path, ["--samples", samples, "--seed", "7", "--threads", "2"])
     if not (e1 or e2):
@@ -159,7 +168,9 @@ def main():
         inside = "inside" if lo <= truth <= hi else "OUTSIDE"
         row("widgets sampling", f"N={n}, {samples} samples", None, None, None, None, s1["stats"]["seconds"],
             f"{q['value']:.4f} [{lo:.4f},{hi:.4f}] {inside} 0.97^{n}={truth:.4f}", s1["stats"]["seconds"],
-            s2["stats"]["seconds"], exact_note[:60])
+            s2["stats"]["seconds"],
+            f"speed-up {s1['stats']['seconds'] / max(s2['stats']['seconds'], 1e-9):.2f}x, "
+            f"{s1['stats']['peak_memory_kb'] // 1024} MiB; {exact_note[:60]}")
 
     # 4. tiger over 100 steps (closed loop, horizon 100).
     tg = os.path.join(ROOT, "programs", "tiger.pg")
@@ -171,7 +182,8 @@ def main():
         v = query(sd, "eaten")["value"]
         row("tiger closed loop", "horizon 100", s, doc["stats"]["transitions"] / max(s, 1e-9), None, None,
             sd["stats"]["seconds"], f"P(eaten) {v:.4f} vs {0.0225 / 0.745:.4f}", sd["stats"]["seconds"],
-            sd2["stats"]["seconds"])
+            sd2["stats"]["seconds"],
+            f"sampling speed-up {sd['stats']['seconds'] / max(sd2['stats']['seconds'], 1e-9):.2f}x")
     else:
         row("tiger closed loop", "", note=e or se or se2)
 

@@ -254,15 +254,15 @@ struct SmallEntry {
   T node = nullptr;
 };
 constexpr size_t kSmallCache = 1 << 12;
-thread_local SmallEntry* small_cache = nullptr;
+thread_local std::unique_ptr<SmallEntry[]> small_cache;
 SmallEntry& small_slot(Sym f, T a0, T a1) {
-  if (!small_cache) small_cache = new SmallEntry[kSmallCache];
+  if (!small_cache) small_cache = std::make_unique<SmallEntry[]>(kSmallCache);
   uint64_t h = (reinterpret_cast<uintptr_t>(a0) >> 4) * 0x9e3779b97f4a7c15ull ^
                (reinterpret_cast<uintptr_t>(a1) >> 4) * 0xc2b2ae3d27d4eb4full ^ (uint64_t{f} << 32);
   return small_cache[(h ^ (h >> 29)) & (kSmallCache - 1)];
 }
 void clear_small_cache() {
-  if (small_cache) std::fill(small_cache, small_cache + kSmallCache, SmallEntry{});
+  if (small_cache) std::fill(small_cache.get(), small_cache.get() + kSmallCache, SmallEntry{});
 }
 
 }  // namespace

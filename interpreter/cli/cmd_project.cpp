@@ -56,6 +56,8 @@ int cmd_project(const std::vector<std::string>& args) {
   if (vm.count("max-steps")) lim.max_steps = vm["max-steps"].as<uint64_t>();
   if (vm.count("max-configs")) lim.max_configs = vm["max-configs"].as<uint64_t>();
   if (vm.count("samples") && vm.count("no-merge")) return usage_error("project", "--samples and --no-merge exclude each other");
+  if (vm.count("samples") && vm.count("exact"))
+    return usage_error("project", "--samples and --exact exclude each other (sampling estimates are floating point)");
   if (vm.count("samples") && vm["samples"].as<uint64_t>() == 0) return usage_error("project", "--samples needs N >= 1");
   if (vm["threads"].as<unsigned>() == 0) return usage_error("project", "--threads needs K >= 1");
   std::string file = vm["file"].as<std::string>();

@@ -97,14 +97,24 @@ class Collection {
   size_t min_, threshold_;
 };
 
+// A configuration of the time point being expanded: what propagation needs
+// of its resolution, and nothing else (the end configuration and wake time
+// of a final, blocked or jumping node are kept aside in `ends`).
 template <class W>
 struct Node {
   Config key;
   W w{};
-  Resolution res;
+  Num p[2];                  // Step: the children's probabilities
   int child_idx[2] = {-1, -1};
-  uint8_t colour = 0;  // 0 new, 1 on stack, 2 done
-  bool cut = false;    // --max-steps reached before a step
+  int end = -1;              // Final/Blocked/Jump: index into ends
+  uint8_t kind = 0;          // Resolution::Kind
+  uint8_t n = 0;             // Step: children
+  uint8_t colour = 0;        // 0 new, 1 on stack, 2 done
+  bool cut = false;          // --max-steps reached before a step
+};
+struct End {
+  Config at;
+  Num time;
 };
 
 }  // namespace
@@ -135,6 +145,7 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
   }
   const bool track_steps = lim.max_steps.has_value();
   std::vector<Node<W>> nodes;
+  std::vector<End> ends;
   support::FlatMap<Config, int, ConfigHash> index;
   std::vector<int> order, stack;
   Collection gc(st.collectable(), lim.collect_min);
@@ -164,6 +175,7 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
       agenda.erase(first);
       live_agenda -= bucket.size();
       nodes.clear();
+      ends.clear();
       index.clear();
       order.clear();
       // Roots, in a deterministic order (by program/state ids).
@@ -221,7 +233,15 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
                 if (cn.colour == 0) stack.push_back(j);
               }
             }
-            nodes[static_cast<size_t>(i)].res = std::move(res);
+            auto& nd = nodes[static_cast<size_t>(i)];
+            nd.kind = static_cast<uint8_t>(res.kind);
+            if (res.kind == Resolution::Step) {
+              nd.n = static_cast<uint8_t>(res.n);
+              for (int k = 0; k < res.n; ++k) nd.p[k] = res.ch[k].p;
+            } else {
+              nd.end = static_cast<int>(ends.size());
+              ends.push_back(End{res.at, res.time});
+            }
             if (lim.max_configs && nodes.size() + live_agenda > *lim.max_configs)
               throw RuntimeError{{}, "more than " + std::to_string(*lim.max_configs) +
                                          " configurations are live (--max-configs); projection stopped"};
@@ -243,23 +263,23 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
           out.cut += n.w;
           continue;
         }
-        switch (n.res.kind) {
+        switch (static_cast<Resolution::Kind>(n.kind)) {
           case Resolution::Final:
             out.final += n.w;
-            add_end(out.finals, fidx, n.res.at, n.w);
+            add_end(out.finals, fidx, ends[static_cast<size_t>(n.end)].at, n.w);
             break;
           case Resolution::Blocked:
             out.blocked += n.w;
-            add_end(out.blockeds, bidx, n.res.at, n.w);
+            add_end(out.blockeds, bidx, ends[static_cast<size_t>(n.end)].at, n.w);
             break;
           case Resolution::Jump: {
             ++out.stats.transitions;
-            if (lim.horizon && *lim.horizon < n.res.time) {
+            const End& en = ends[static_cast<size_t>(n.end)];
+            if (lim.horizon && *lim.horizon < en.time) {
               out.cut += n.w;
               break;
             }
-            Config c = n.res.at;
-            auto [e, fresh] = bucket_at(n.res.time).emplace(c, n.w);
+            auto [e, fresh] = bucket_at(en.time).emplace(en.at, n.w);
             if (!fresh) {
               e->second += n.w;
               ++out.stats.merges;
@@ -269,9 +289,9 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
             break;
           }
           case Resolution::Step:
-            for (int k = 0; k < n.res.n; ++k) {
+            for (int k = 0; k < n.n; ++k) {
               auto& cn = nodes[static_cast<size_t>(n.child_idx[k])];
-              cn.w += n.w * weight_from<W>(n.res.ch[k].p);
+              cn.w += n.w * weight_from<W>(n.p[k]);
             }
             break;
         }
