@@ -20,6 +20,7 @@ nlohmann::ordered_json stats_json(const projection::Stats& s, bool full) {
   if (full) {
     j["merges"] = s.merges;
     j["peak_configurations"] = s.peak_configurations;
+    if (s.peak_config_bytes) j["bytes_per_configuration"] = s.peak_config_bytes / std::max<uint64_t>(s.peak_configurations, 1);
     j["peak_memory_kb"] = s.peak_rss_kb;
     j["terms"] = s.terms;
     j["states"] = s.states;
@@ -95,9 +96,13 @@ void print_text(const Report& r, const std::string& file, size_t nstarts, bool e
     auto& s = r.stats;
     std::cout << fmt::format(
         "stats\n  configurations       {}\n  transitions          {}\n  merges               {}\n"
-        "  peak configurations  {}\n  peak memory          {} KiB\n  interned terms       {}\n  interned states      {}\n"
+        "  peak configurations  {}{}\n  peak memory          {} KiB\n  interned terms       {}\n  interned states      {}\n"
         "  collected            {} in {} collections\n  seconds              {:.6f}\n",
-        s.configurations, s.transitions, s.merges, s.peak_configurations, s.peak_rss_kb, s.terms, s.states,
+        s.configurations, s.transitions, s.merges, s.peak_configurations,
+        s.peak_config_bytes ? fmt::format(" ({} bytes each beyond state and program)",
+                                          s.peak_config_bytes / std::max<uint64_t>(s.peak_configurations, 1))
+                            : std::string(),
+        s.peak_rss_kb, s.terms, s.states,
         s.collected, s.collections, s.seconds);
   }
 }

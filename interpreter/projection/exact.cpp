@@ -100,9 +100,10 @@ class Collection {
 // A configuration of the time point being expanded: what propagation needs
 // of its resolution, and nothing else (the end configuration and wake time
 // of a final, blocked or jumping node are kept aside in `ends`).
+// Node i's configuration is entry i of the time point's index (entries are
+// kept in insertion order).
 template <class W>
 struct Node {
-  Config key;
   W w{};
   Num p[2];                  // Step: the children's probabilities
   int child_idx[2] = {-1, -1};
@@ -190,7 +191,6 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
         auto [e, fresh] = index.emplace(c, static_cast<int>(nodes.size()));
         if (fresh) {
           nodes.push_back(Node<W>{});
-          nodes.back().key = c;
           ++out.stats.configurations;
         } else {
           ++out.stats.merges;
@@ -211,8 +211,9 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
           auto& n = nodes[static_cast<size_t>(i)];
           if (n.colour == 0) {
             n.colour = 1;
-            Resolution res = st.resolve(n.key);
-            uint32_t steps = n.key.steps;
+            const Config key = index.at_index(static_cast<size_t>(i)).first;
+            Resolution res = st.resolve(key);
+            uint32_t steps = key.steps;
             bool cut = res.kind == Resolution::Step && track_steps && steps >= *lim.max_steps;
             nodes[static_cast<size_t>(i)].cut = cut;
             if (res.kind == Resolution::Step && !cut) {
@@ -225,9 +226,10 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
                 auto& cn = nodes[static_cast<size_t>(j)];
                 if (cn.colour == 1) {
                   std::string what = "the program";
-                  support::Loc l = describe_loop(cn.key.prog, what);
+                  const Config& ck = index.at_index(static_cast<size_t>(j)).first;
+                  support::Loc l = describe_loop(ck.prog, what);
                   throw RuntimeError{l, "no progress: " + what + " returns to the same configuration at time " +
-                                            cn.key.s->start.to_string() +
+                                            ck.s->start.to_string() +
                                             " without time passing (an infinite loop; give --max-steps N to cut such runs)"};
                 }
                 if (cn.colour == 0) stack.push_back(j);
@@ -254,7 +256,15 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
           }
         }
       }
-      out.stats.peak_configurations = std::max<uint64_t>(out.stats.peak_configurations, nodes.size() + live_agenda);
+      if (nodes.size() + live_agenda > out.stats.peak_configurations) {
+        out.stats.peak_configurations = nodes.size() + live_agenda;
+        // What the live configurations cost the driver (their states and
+        // programs are interned and shared, and not counted here).
+        size_t bytes = bucket.bytes() + index.bytes() + nodes.capacity() * sizeof(Node<W>) +
+                       ends.capacity() * sizeof(End);
+        for (auto& [t, b] : agenda) bytes += b.bytes() + sizeof(Num) + 4 * sizeof(void*);
+        out.stats.peak_config_bytes = bytes;
+      }
       // Propagate weights in topological order (reverse post-order).
       for (size_t oi = order.size(); oi-- > 0;) {
         auto& n = nodes[static_cast<size_t>(order[oi])];

@@ -16,6 +16,7 @@ struct Stats {
   uint64_t transitions = 0;     // STEP branches and clock jumps followed
   uint64_t merges = 0;          // configurations that joined an existing one
   uint64_t peak_configurations = 0;
+  uint64_t peak_config_bytes = 0;  // bytes the exact driver held for them at that peak (states excluded)
   double seconds = 0;
   uint64_t peak_rss_kb = 0;
   uint64_t terms = 0;   // interned terms (programs, values) live at the end

@@ -47,7 +47,10 @@ Report report_from_sums(const domain::Domain& d, const std::vector<Sums<W>>& par
     r.stats.configurations += p.stats.configurations;
     r.stats.transitions += p.stats.transitions;
     r.stats.merges += p.stats.merges;
-    r.stats.peak_configurations = std::max(r.stats.peak_configurations, p.stats.peak_configurations);
+    if (p.stats.peak_configurations > r.stats.peak_configurations) {
+      r.stats.peak_configurations = p.stats.peak_configurations;
+      r.stats.peak_config_bytes = p.stats.peak_config_bytes;
+    }
     r.stats.seconds = std::max(r.stats.seconds, p.stats.seconds);
     r.stats.peak_rss_kb = std::max(r.stats.peak_rss_kb, p.stats.peak_rss_kb);
     r.stats.terms = std::max(r.stats.terms, p.stats.terms);
