@@ -37,6 +37,17 @@ def project(exe, path, extra, timeout=600):
     return json.loads(out.splitlines()[0]), dt, None
 
 
+def best_of(k, f):
+    best = None
+    for _ in range(k):
+        doc, dt, e = f()
+        if e:
+            return doc, dt, e
+        if best is None or doc["stats"]["seconds"] < best[0]["stats"]["seconds"]:
+            best = (doc, dt, e)
+    return best
+
+
 def query(doc, name):
     for q in doc["queries"]:
         if q["name"] == name:
@@ -88,10 +99,12 @@ def main():
                      fmt(samp_s, "s"), err or "-", fmt(t1, "s"), fmt(t2, "s"), note])
         print("  " + " | ".join(str(c) for c in rows[-1]), file=sys.stderr)
 
-    # 1. coin loop: linear with merging, 2^N runs without.
+    # 1. coin loop: linear with merging, 2^N runs without. Best of three runs
+    # (this machine is a VM whose speed varies by up to 1.5x from minute to
+    # minute).
     sizes = [1000, 10000, 100000] if a.quick else [1000, 10000, 100000, 1000000]
     for n in sizes:
-        doc, dt, e = project(exe, coin_file(tmp, n), [])
+        doc, dt, e = best_of(3, lambda: project(exe, coin_file(tmp, n), []))
         if e:
             row("coin loop", f"N={n}", note=e)
             continue
