@@ -432,20 +432,30 @@ RunResult<W> run_env(semantics::Engine& e, belief::Updater<W>& u, belief::Belief
         continue;
       }
       // The controller waits: listen to the environment.
+      // With --realtime, until the wake time or, if that is later (or never),
+      // until the horizon: the wall clock passing T cuts the run at T.
       int timeout = -1;
-      if (opt.clock == Clock::Realtime && tr.wake) {
-        auto due = wall0 + std::chrono::duration<double>((*tr.wake - t0).to_double());
+      bool horizon_first = false;
+      if (opt.clock == Clock::Realtime && (tr.wake || opt.horizon)) {
+        Num due_t = tr.wake ? *tr.wake : *opt.horizon;
+        if (opt.horizon && *opt.horizon < due_t) {
+          due_t = *opt.horizon;
+          horizon_first = true;
+        }
+        if (!tr.wake) horizon_first = true;
+        auto due = wall0 + std::chrono::duration<double>((due_t - t0).to_double());
         auto left = std::chrono::duration_cast<std::chrono::milliseconds>(due - std::chrono::steady_clock::now()).count();
         timeout = static_cast<int>(std::max<int64_t>(0, left));
       }
       std::string line;
       int got = child.read_line(line, timeout);
+      if (got == 0 && horizon_first) {  // realtime: the clock has reached the horizon
+        if (s->start < *opt.horizon) s = semantics::with_start(s, *opt.horizon);
+        finish("cut");
+        return res;
+      }
       if (got == 0) {  // realtime: the wake time has come
         Num t = *tr.wake;
-        if (opt.horizon && *opt.horizon < t) {
-          finish("cut");
-          return res;
-        }
         s = semantics::with_start(s, t);
         b = u.act(b, ast::compound(ast::names().tupdate, {ast::number(t)}), t);
         continue;

@@ -161,6 +161,21 @@ ok(end.get("event") == "end" and end.get("status") in ("blocked", "error") and a
    and "no more replies" in err,
    "environment gone while waiting: the run ends (status blocked/error), trace kept", out + err)
 
+# 9. --realtime with --horizon: the wall clock reaching the horizon cuts the
+# run at once, when the wake time is later and when there is none.
+import time as _time
+d = tempfile.mkdtemp()
+far = os.path.join(d, "far.pg")
+with open(far, "w") as f:
+    f.write("fluent(f).\nobservable(f).\nproc(main, [waitTime(100), set(f)]).\nproc(never, ?(f)).\n")
+for main, what in (("main", "wake time 100"), ("never", "no wake time")):
+    t0 = _time.monotonic()
+    rc, L, err, out = run(far, "--linger", "--realtime", "--horizon", "0.5", main=main)
+    wall = _time.monotonic() - t0
+    end = L[-1] if L else {}
+    ok(rc == 0 and end.get("status") == "cut" and close(end.get("t"), 0.5) and wall < 10,
+       f"--realtime --horizon 0.5, {what}: cut at t=0.5 after {wall:.1f} s of wall time", out + err)
+
 print(f"{passed} passed, {failed} failed")
 sys.exit(1 if failed else 0)
 PY
