@@ -21,7 +21,7 @@ using syntax::SynTerm;
 
 std::string sig_text(Sym name, uint32_t arity) { return ast::sym_name(name) + "/" + std::to_string(arity); }
 
-Domain::Domain() { add_builtins(); }
+Domain::Domain() : zero_(ast::number(Num(0))) { add_builtins(); }
 
 void Domain::add_builtins() {
   auto add = [&](const char* n, uint32_t arity, FluentType ty) {
@@ -66,7 +66,7 @@ T Domain::default_value(T key) const {
     case FluentType::Bool:
       return n.t_false;
     case FluentType::Number:
-      return ast::number(Num(0));
+      return zero_;
     case FluentType::Enum:
     case FluentType::Any:
       return n.t_nil;

@@ -114,6 +114,7 @@ class Domain {
 
  private:
   void add_builtins();
+  T zero_ = nullptr;  // the number 0, interned once (the default of number fluents)
 };
 
 // Options for loading.

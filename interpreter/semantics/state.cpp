@@ -162,10 +162,36 @@ State with_start(State s, Num t) {
 
 State with_updates(const domain::Domain& d, State s, const std::vector<std::pair<T, T>>& updates) {
   if (updates.empty()) return s;
-  std::vector<std::pair<T, T>> kv = s->kv;
-  // updates override existing entries: append and let make_state keep the last
-  for (auto& u : updates) kv.push_back(u);
-  return make_state(d, s->start, std::move(kv));
+  // The updates sorted by key, the last of equal keys winning; then merged
+  // into the (sorted, default-free) entries of s in one pass. Only updated
+  // entries can become defaults.
+  std::vector<std::pair<T, T>> up(updates);
+  std::stable_sort(up.begin(), up.end(), key_less);
+  size_t k = 0;
+  for (size_t i = 0; i < up.size(); ++i) {
+    if (i + 1 < up.size() && up[i + 1].first == up[i].first) continue;
+    up[k++] = up[i];
+  }
+  up.resize(k);
+  auto is_default = [&](const std::pair<T, T>& e) {
+    T def = d.default_value(e.first);
+    if (e.second == def) return true;
+    return def->is_num() && e.second->is_num() && def->num == e.second->num;
+  };
+  StateNode n;
+  n.start = s->start;
+  n.kv.reserve(s->kv.size() + up.size());
+  size_t i = 0, j = 0;
+  while (i < s->kv.size() || j < up.size()) {
+    if (j == up.size() || (i < s->kv.size() && s->kv[i].first->id < up[j].first->id)) {
+      n.kv.push_back(s->kv[i++]);
+    } else {
+      if (i < s->kv.size() && s->kv[i].first == up[j].first) ++i;  // replaced
+      if (!is_default(up[j])) n.kv.push_back(up[j]);
+      ++j;
+    }
+  }
+  return intern(std::move(n));
 }
 
 size_t interned_states() {
