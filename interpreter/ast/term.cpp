@@ -445,8 +445,9 @@ bool list_elems(T t, std::vector<T>& out) {
 }
 
 size_t interned_count() {
-  if (Private* pv = tl_private) return pv->store.set.size();
-  return table().next_id.load() - table().gen.collected;
+  size_t shared = table().next_id.load() - table().gen.collected;
+  if (Private* pv = tl_private) return shared + pv->store.set.size();
+  return shared;
 }
 
 namespace gc {

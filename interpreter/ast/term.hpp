@@ -118,7 +118,7 @@ struct Names {
 const Names& names();
 
 // Number of live interned nodes: created minus collected (for --stats).
-size_t interned_count();
+size_t interned_count();  // in a private generation: the shared terms plus its own
 // Enables locking in the intern table (call before using terms from several threads).
 void enable_thread_safety();
 

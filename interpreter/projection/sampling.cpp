@@ -163,6 +163,8 @@ void worker(const domain::Domain& d, const std::vector<std::pair<Num, State>>& i
     }
     next = opt.samples;
   }
+  acc.stats.terms = ast::interned_count();
+  acc.stats.states = semantics::interned_states();
 }
 
 }  // namespace
@@ -214,6 +216,8 @@ Report project_sampled(const domain::Domain& d, const std::vector<std::pair<Num,
     all.stats.configurations += a.stats.configurations;
     all.stats.transitions += a.stats.transitions;
     all.stats.collected += a.stats.collected;
+    all.stats.terms = std::max(all.stats.terms, a.stats.terms);
+    all.stats.states = std::max(all.stats.states, a.stats.states);
     all.stats.collections += a.stats.collections;
     for (size_t q = 0; q < qs.size(); ++q) {
       all.hits[q] += a.hits[q];

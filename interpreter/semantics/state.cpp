@@ -195,8 +195,9 @@ State with_updates(const domain::Domain& d, State s, const std::vector<std::pair
 }
 
 size_t interned_states() {
-  if (Private* pv = tl_private) return pv->store.set.size();
-  return table().next_id.load() - table().gen.collected;
+  size_t shared = table().next_id.load() - table().gen.collected;
+  if (Private* pv = tl_private) return shared + pv->store.set.size();
+  return shared;
 }
 void enable_thread_safety() { g_lock = true; }
 
