@@ -95,7 +95,7 @@ struct Store {
   static constexpr size_t kFreeArity = 8;
   std::vector<T*> free_args[kFreeArity + 1];
 
-  Node* alloc(Kind kind, Sym name, const Num* num, std::span<const T> a, size_t hash, uint32_t id) {
+  Node* alloc(Kind kind, Sym name, const Num* num, std::span<const T> a, size_t hash, uint64_t id) {
     Node* slot;
     if (!free_nodes.empty()) {
       slot = free_nodes.back();
@@ -136,7 +136,7 @@ struct Store {
   }
 
   // Frees the young nodes (id >= from) that are not marked; clears marks.
-  size_t sweep(uint32_t from) {
+  size_t sweep(uint64_t from) {
     if (young.empty()) return 0;
     set.erase_if([&](const Node* n) { return n->id >= from && !n->marked; });
     size_t keep = 0, freed = 0;
@@ -167,15 +167,15 @@ struct Shard {
   std::mutex m;
   Store store;
 };
-// A young generation: the first id in it (UINT32_MAX: no collection scope
+// A young generation: the first id in it (UINT64_MAX: no collection scope
 // open), and counts.
 struct Gen {
-  uint32_t young_from = UINT32_MAX;
+  uint64_t young_from = UINT64_MAX;
   size_t young = 0, collected = 0;
 };
 struct Table {
   Shard shards[kShards];
-  std::atomic<uint32_t> next_id{0};
+  std::atomic<uint64_t> next_id{0};
   std::mutex loc_m;
   std::unordered_map<const Node*, support::Loc> locs;
   Gen gen;
@@ -191,7 +191,7 @@ Table& table() {
 // after the frozen shared table, never seen by other threads.
 struct Private {
   Store store;
-  uint32_t next_id = 0;
+  uint64_t next_id = 0;
   Gen gen;
 };
 thread_local Private* tl_private = nullptr;
@@ -453,12 +453,12 @@ size_t interned_count() {
 namespace gc {
 namespace {
 Gen& gen() { return tl_private ? tl_private->gen : table().gen; }
-uint32_t next_id() { return tl_private ? tl_private->next_id : table().next_id.load(); }
+uint64_t next_id() { return tl_private ? tl_private->next_id : table().next_id.load(); }
 }  // namespace
 
 bool open() {
   Gen& g = gen();
-  if ((g_threads && !tl_private) || g.young_from != UINT32_MAX) return false;
+  if ((g_threads && !tl_private) || g.young_from != UINT64_MAX) return false;
   g.young_from = next_id() + 1;
   g.young = 0;
   return true;
@@ -466,7 +466,7 @@ bool open() {
 
 void close() {
   Gen& g = gen();
-  g.young_from = UINT32_MAX;
+  g.young_from = UINT64_MAX;
   g.young = 0;
   if (Private* pv = tl_private) {
     pv->store.young.clear();
@@ -475,11 +475,11 @@ void close() {
   }
 }
 
-bool is_open() { return gen().young_from != UINT32_MAX; }
+bool is_open() { return gen().young_from != UINT64_MAX; }
 size_t young_count() { return gen().young; }
 
 void mark(T t) {
-  const uint32_t from = gen().young_from;
+  const uint64_t from = gen().young_from;
   if (t->id < from || t->marked) return;
   thread_local std::vector<T> stack;
   stack.push_back(t);
@@ -501,8 +501,8 @@ bool dead(T t) { return t->id >= gen().young_from && !t->marked; }
 
 size_t sweep() {
   Gen& g = gen();
-  const uint32_t from = g.young_from;
-  if (from == UINT32_MAX) return 0;
+  const uint64_t from = g.young_from;
+  if (from == UINT64_MAX) return 0;
   size_t freed = 0;
   if (Private* pv = tl_private) {
     freed = pv->store.sweep(from);
@@ -538,6 +538,7 @@ void private_end() {
 }
 
 bool in_private() { return tl_private != nullptr; }
+bool shared_frozen() { return table().privates.load(std::memory_order_relaxed) > 0; }
 
 support::Loc loc_of(T t) {
   Table& tb = table();

@@ -63,9 +63,9 @@ struct Node {
   bool ground;        // no variables inside
   mutable bool marked = false;  // reachable, during a collection (gc::mark)
   uint32_t arity;     // number of args (0 for non-compounds)
-  uint32_t id;        // creation order; a stable total order on terms
   uint32_t depth;     // 1 for leaves
   Sym name;           // atom / functor / variable name, string contents
+  uint64_t id;        // creation order (64 bits: never wraps); a stable total order on live terms
   Num num;            // for numbers
   size_t hash;
   const T* args_;     // arity entries
@@ -157,6 +157,8 @@ size_t collected_count();
 void private_begin();
 void private_end();
 bool in_private();
+// Whether some thread has a private generation (the shared tables are frozen).
+bool shared_frozen();
 
 // Source location where a term was first read (unknown for computed terms).
 support::Loc loc_of(T t);

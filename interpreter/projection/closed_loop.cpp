@@ -1,5 +1,7 @@
 #include "projection/closed_loop.hpp"
 
+#include <exception>
+
 #include <atomic>
 #include <chrono>
 #include <mutex>
@@ -175,17 +177,20 @@ Report project_exact_threads(const domain::Domain& d, const std::vector<std::pai
   std::mutex em;
   std::optional<RuntimeError> error;
   size_t error_index = SIZE_MAX;
+  std::exception_ptr other;
   Limits l = lim;
   l.on_progress = nullptr;
   auto work = [&] {
-    // Each worker interns into its own generation (no locks; freed at the end:
-    // only the numeric sums leave the worker).
-    semantics::PrivateGeneration private_generation;
-    semantics::Engine e(d);
-    belief::Updater<W> u(e);
     for (;;) {
       size_t i = next.fetch_add(1);
       if (i >= init.size()) return;
+      // Each task interns into a generation of its own (no locks; freed when
+      // the task ends: only the numeric sums leave it). A fresh generation,
+      // engine and updater per task make the order of the roots, and so every
+      // floating-point sum, independent of which tasks a worker ran before.
+      semantics::PrivateGeneration private_generation;
+      semantics::Engine e(d);
+      belief::Updater<W> u(e);
       try {
         Outcome<W> o;
         std::vector<std::unique_ptr<belief::View<W>>> views;
@@ -212,6 +217,10 @@ Report project_exact_threads(const domain::Domain& d, const std::vector<std::pai
           error = ex;
           error_index = i;
         }
+      } catch (...) {  // anything else (out of memory...): stop, rethrow after the join
+        std::lock_guard<std::mutex> g(em);
+        if (!other) other = std::current_exception();
+        next = init.size();
       }
     }
   };
@@ -219,6 +228,7 @@ Report project_exact_threads(const domain::Domain& d, const std::vector<std::pai
   for (unsigned k = 1; k < threads; ++k) pool.emplace_back(work);
   work();
   for (auto& th : pool) th.join();
+  if (other) std::rethrow_exception(other);
   if (error) throw *error;
   Report r = report_from_sums<W>(d, parts, qs, exact);
   r.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

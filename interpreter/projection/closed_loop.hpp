@@ -19,6 +19,9 @@ class ClosedStepper : public Stepper {
   // c.prog is withPol(World, Controller); c.aux the controller's belief.
   Resolution resolve(const Config& c) override;
   semantics::Engine& engine() override { return e_; }
+  uint64_t aux_order(const void* aux) const override {
+    return aux ? static_cast<belief::Belief<W>>(aux)->id : 0;
+  }
 
  private:
   semantics::Engine& e_;

@@ -70,6 +70,7 @@ class Collection {
     semantics::state_gc::close();
   }
   Collection(const Collection&) = delete;
+  bool on() const { return on_; }
   Collection& operator=(const Collection&) = delete;
   // Due when the young generation outgrew the threshold and the live
   // configurations (which marking visits) are fewer than the young terms.
@@ -181,10 +182,10 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
       order.clear();
       // Roots, in a deterministic order (by program/state ids).
       auto& roots = bucket.entries();
-      std::sort(roots.begin(), roots.end(), [](auto& a, auto& b) {
+      std::sort(roots.begin(), roots.end(), [&st](auto& a, auto& b) {
         if (a.first.prog->id != b.first.prog->id) return a.first.prog->id < b.first.prog->id;
         if (a.first.s->id != b.first.s->id) return a.first.s->id < b.first.s->id;
-        if (a.first.aux != b.first.aux) return std::less<const void*>()(a.first.aux, b.first.aux);
+        if (a.first.aux != b.first.aux) return st.aux_order(a.first.aux) < st.aux_order(b.first.aux);
         return a.first.steps < b.first.steps;
       });
       auto get = [&](const Config& c) -> int {
@@ -308,6 +309,16 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
       }
       bucket.clear();
       spare.push_back(std::move(bucket));
+    }
+    // A last collection, so that what the projection left behind does not
+    // become permanent when the scope closes: only the end states survive.
+    if (gc.on()) {
+      nodes.clear();
+      index.clear();
+      for (auto& e : out.finals) gc.mark(e.s);
+      for (auto& e : out.blockeds) gc.mark(e.s);
+      out.stats.collected += gc.sweep(st);
+      ++out.stats.collections;
     }
   } catch (const RuntimeError& e) {
     out.error = true;

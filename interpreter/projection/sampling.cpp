@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <mutex>
 #include <thread>
 
@@ -53,7 +54,7 @@ double uniform(std::mt19937_64& g) { return static_cast<double>(g() >> 11) * (1.
 void worker(const domain::Domain& d, const std::vector<std::pair<Num, State>>& init, T prog, const Limits& lim,
             const std::vector<QuerySpec>& qs, const std::vector<bool>& is_prob, const SampleOptions& opt,
             std::atomic<uint64_t>& next, Acc& acc, std::string& error, support::Loc& eloc, std::mutex& em,
-            std::atomic<uint64_t>& done) {
+            std::atomic<uint64_t>& done, std::exception_ptr& other) {
   // Every worker interns into its own generation: no locks, and in plain
   // projection the terms of finished runs are collected between runs.
   semantics::PrivateGeneration private_generation;
@@ -162,6 +163,10 @@ void worker(const domain::Domain& d, const std::vector<std::pair<Num, State>>& i
       eloc = ex.loc;
     }
     next = opt.samples;
+  } catch (...) {  // anything else (out of memory...): stop, rethrow after the join
+    std::lock_guard<std::mutex> l(em);
+    if (!other) other = std::current_exception();
+    next = opt.samples;
   }
   acc.stats.terms = ast::interned_count();
   acc.stats.states = semantics::interned_states();
@@ -179,9 +184,10 @@ Report project_sampled(const domain::Domain& d, const std::vector<std::pair<Num,
   std::string error;
   support::Loc eloc;
   std::mutex em;
+  std::exception_ptr other;
   std::vector<std::thread> ths;
   for (unsigned t = 1; t < opt.threads; ++t)
-    ths.emplace_back([&, t] { worker(d, init, prog, lim, qs, is_prob, opt, next, accs[t], error, eloc, em, done); });
+    ths.emplace_back([&, t] { worker(d, init, prog, lim, qs, is_prob, opt, next, accs[t], error, eloc, em, done, other); });
   std::atomic<bool> finished{false};
   std::thread progress;
   if (opt.progress) {
@@ -199,10 +205,11 @@ Report project_sampled(const domain::Domain& d, const std::vector<std::pair<Num,
       if (shown) std::fprintf(stderr, "\r%60s\r", "");
     });
   }
-  worker(d, init, prog, lim, qs, is_prob, opt, next, accs[0], error, eloc, em, done);
+  worker(d, init, prog, lim, qs, is_prob, opt, next, accs[0], error, eloc, em, done, other);
   for (auto& th : ths) th.join();
   finished = true;
   if (progress.joinable()) progress.join();
+  if (other) std::rethrow_exception(other);
   if (!error.empty()) throw RuntimeError{eloc, error};
   Acc all;
   all.hits.assign(qs.size(), 0);

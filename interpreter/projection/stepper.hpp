@@ -66,6 +66,9 @@ class Stepper {
   virtual bool collectable() const { return false; }
   // Drops the stepper's cached terms that the collection found dead.
   virtual void prune_dead() {}
+  // A creation-order key of an aux component, for the deterministic order of
+  // configurations (pointers depend on the heap layout).
+  virtual uint64_t aux_order(const void* aux) const { return reinterpret_cast<uintptr_t>(aux); }
 };
 
 // The plain projection stepper: turn(δ, s) repeated through silent steps.
@@ -74,7 +77,8 @@ class PlainStepper : public Stepper {
   explicit PlainStepper(semantics::Engine& e) : e_(e) {}
   Resolution resolve(const Config& c) override;
   semantics::Engine& engine() override { return e_; }
-  bool collectable() const override { return true; }
+  // Not with a belief set: bel(F) would cache young formulas in the Updater.
+  bool collectable() const override { return e_.belief() == nullptr; }
   void prune_dead() override { e_.prune_dead(); }
 
  private:

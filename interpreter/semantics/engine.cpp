@@ -131,7 +131,10 @@ T Engine::value_at(T t, State s, const Num* start) {
     case Op::Mul:
     case Op::Div: {
       Num r;
-      if (eval_num(t, s, start, r)) return ast::number(r);
+      if (eval_num(t, s, start, r)) {
+        if (r.is_nan()) fail(t, "arithmetic in '" + show(t) + "' has no defined value (NaN, e.g. inf - inf)");
+        return ast::number(r);
+      }
       T a = value_at(t->arg(0), s, start), b = value_at(t->arg(1), s, start);
       if (!a->is_num() || !b->is_num())
         fail(t, "arithmetic on a non-number in '" + show(t) + "' ('" + show(a) + "', '" + show(b) + "')");
@@ -213,6 +216,8 @@ bool Engine::holds_at(T f, State s, const Num* start) {
     case Op::Ge: {
       Num x, y;
       if (eval_num(f->arg(0), s, start, x) && eval_num(f->arg(1), s, start, y)) {
+        if (x.is_nan() || y.is_nan())
+          fail(f, "cannot compare an undefined number (NaN) in '" + show(f) + "'");
         int c = x.compare(y);
         if (f->op == Op::Lt) return c < 0;
         if (f->op == Op::Le) return c <= 0;
@@ -636,7 +641,7 @@ void Engine::turn_rec(T p, State s, int depth, bool not_final, Turn& r) {
     }
     case Op::Prob: {
       Num pr = number_value(p->arg(0), s);
-      if (pr.sign() < 0 || pr > Num(1))
+      if (pr.is_nan() || pr.sign() < 0 || pr > Num(1))
         fail(p, "probability " + pr.to_string() + " of '" + show(p->arg(0)) + "' is outside [0,1]");
       T b = p->arity == 3 ? p->arg(2) : n.t_nil;
       r.kind = TurnKind::Step;
@@ -734,7 +739,7 @@ void Engine::turn_rec(T p, State s, int depth, bool not_final, Turn& r) {
       if (fa)
         r.kind = TurnKind::Done;
       else
-        turn_rec(a, s, depth + 1, false, r);
+        turn_rec(a, s, depth + 1, p->op == Op::Conc, r);  // conc: Final(A) was just found false
       switch (r.kind) {
         case TurnKind::Done:
           r.kind = TurnKind::Silent;

@@ -3,6 +3,8 @@
 #include "support/flat_set.hpp"
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <atomic>
 #include <deque>
 #include <mutex>
@@ -39,7 +41,7 @@ struct Store {
     return slot;
   }
 
-  size_t sweep(uint32_t from) {
+  size_t sweep(uint64_t from) {
     if (young.empty()) return 0;
     set.erase_if([&](const StateNode* n) { return n->id >= from && !n->marked; });
     size_t keep = 0, freed = 0;
@@ -65,12 +67,12 @@ struct Shard {
   Store store;
 };
 struct Gen {
-  uint32_t young_from = UINT32_MAX;
+  uint64_t young_from = UINT64_MAX;
   size_t young = 0, collected = 0;
 };
 struct Table {
   Shard shards[kShards];
-  std::atomic<uint32_t> next_id{0};
+  std::atomic<uint64_t> next_id{0};
   Gen gen;
 };
 Table& table() {
@@ -82,7 +84,7 @@ bool g_lock = false;
 // A worker thread's private states (see ast::private_begin).
 struct Private {
   Store store;
-  uint32_t next_id = 0;
+  uint64_t next_id = 0;
   Gen gen;
 };
 thread_local Private* tl_private = nullptr;
@@ -115,6 +117,11 @@ State intern(StateNode&& n) {
   if (const StateNode* f = sh.store.set.find(n.hash, match)) {
     if (g_lock) seen.insert(n.hash, f);
     return f;
+  }
+  if (ast::shared_frozen()) {
+    // A thread without a private generation changing the frozen table: a bug.
+    std::fprintf(stderr, "pgolog: internal error: a state was created outside the workers' private generations\n");
+    std::abort();
   }
   StateNode* slot = sh.store.alloc(std::move(n));
   slot->id = tb.next_id.fetch_add(1, std::memory_order_relaxed) + 1;
@@ -219,7 +226,7 @@ Gen& gen() { return tl_private ? tl_private->gen : table().gen; }
 
 bool open() {
   Gen& g = gen();
-  if ((g_lock && !tl_private) || g.young_from != UINT32_MAX) return false;
+  if ((g_lock && !tl_private) || g.young_from != UINT64_MAX) return false;
   g.young_from = (tl_private ? tl_private->next_id : table().next_id.load()) + 1;
   g.young = 0;
   return true;
@@ -227,7 +234,7 @@ bool open() {
 
 void close() {
   Gen& g = gen();
-  g.young_from = UINT32_MAX;
+  g.young_from = UINT64_MAX;
   g.young = 0;
   if (tl_private) {
     tl_private->store.young.clear();
@@ -251,8 +258,8 @@ bool dead(State s) { return s->id >= gen().young_from && !s->marked; }
 
 size_t sweep() {
   Gen& g = gen();
-  const uint32_t from = g.young_from;
-  if (from == UINT32_MAX) return 0;
+  const uint64_t from = g.young_from;
+  if (from == UINT64_MAX) return 0;
   size_t freed = 0;
   if (tl_private) {
     freed = tl_private->store.sweep(from);

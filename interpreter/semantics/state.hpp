@@ -16,7 +16,7 @@ struct StateNode {
   Num start;
   std::vector<std::pair<T, T>> kv;  // (fluent key, value), sorted by key id, no defaults
   size_t hash = 0;
-  uint32_t id = 0;
+  uint64_t id = 0;  // 64 bits: never wraps
   mutable bool marked = false;  // reachable, during a collection
 };
 using State = const StateNode*;
@@ -40,18 +40,24 @@ void private_end();
 
 // Both private generations (terms and states) for the lifetime of a worker;
 // declare it before the worker's Engine so that it ends last.
+// Nested inside another one it does nothing (the outer one owns the terms).
 class PrivateGeneration {
  public:
-  PrivateGeneration() {
+  PrivateGeneration() : owner_(!ast::in_private()) {
+    if (!owner_) return;
     ast::private_begin();
     private_begin();
   }
   ~PrivateGeneration() {
+    if (!owner_) return;
     private_end();
     ast::private_end();
   }
   PrivateGeneration(const PrivateGeneration&) = delete;
   PrivateGeneration& operator=(const PrivateGeneration&) = delete;
+
+ private:
+  bool owner_;
 };
 
 // Collection of states no longer used, alongside ast::gc (same rules: states

@@ -25,8 +25,12 @@ class Num {
   int64_t den() const { return d_; }
   double to_double() const;
   bool is_integer() const {
-    return exact() ? d_ == 1 : dbl() == static_cast<double>(static_cast<int64_t>(dbl()));
+    if (exact()) return d_ == 1;
+    double v = dbl();
+    return v > -9.2e18 && v < 9.2e18 && v == static_cast<double>(static_cast<int64_t>(v));  // NaN: false
   }
+  // An inexact not-a-number (from inf - inf, 0 * inf, ...).
+  bool is_nan() const { return !exact() && dbl() != dbl(); }
   bool is_zero() const { return exact() ? n_ == 0 : dbl() == 0.0; }
   int sign() const;
 

@@ -189,7 +189,7 @@ TEST_CASE("ast: a collection frees unmarked young terms and keeps marked ones", 
   CHECK_FALSE(gc::dead(inner_kept));  // marked through keep
   CHECK(gc::dead(drop));
   CHECK_FALSE(gc::dead(old));  // old terms are never dead
-  uint32_t drop_id = drop->id;
+  uint64_t drop_id = drop->id;
   size_t freed = gc::sweep();
   CHECK(freed >= 2);  // gc_drop(..) and 434343
   CHECK(interned_count() == before - freed);
