@@ -419,7 +419,7 @@ bool Engine::is_action(T t) const {
     case Op::AssignF:
       return true;
     default:
-      return d_.action(t->name, t->arity) != nullptr;
+      return action_of(t->name, t->arity) != nullptr;
   }
 }
 
@@ -528,7 +528,7 @@ State Engine::apply(T g, State s) {
     default:
       break;
   }
-  const domain::ActionDecl* ad = d_.action(g->name, g->arity);
+  const domain::ActionDecl* ad = action_of(g->name, g->arity);
   if (!ad) fail(g, "undefined action '" + domain::sig_text(g->name, g->arity) + "'");
   std::vector<ast::Binding> b;
   for (uint32_t i = 0; i < g->arity; ++i)

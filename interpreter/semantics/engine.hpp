@@ -113,6 +113,23 @@ class Engine {
   bool linear(T e, State s, Num& a, Num& b);
   void effects(T eff, State s, std::vector<std::pair<T, T>>& upd);
 
+  // The domain's action declaration for (name, arity), through a small
+  // direct-mapped cache (the domain does not change during an Engine's life).
+  const domain::ActionDecl* action_of(ast::Sym name, uint32_t arity) const {
+    uint64_t sig = domain::sig(name, arity);
+    SigEntry& e = action_cache_[(sig * 0x9e3779b97f4a7c15ull) >> 58];
+    if (e.sig != sig) {
+      e.sig = sig;
+      e.decl = d_.action(name, arity);
+    }
+    return e.decl;
+  }
+  struct SigEntry {
+    uint64_t sig = ~uint64_t{0};
+    const domain::ActionDecl* decl = nullptr;
+  };
+  mutable SigEntry action_cache_[64];
+
   const domain::Domain& d_;
   const BeliefView* belief_ = nullptr;
   std::unordered_map<T, T> call_cache_;
