@@ -1,6 +1,7 @@
 #include "ast/term.hpp"
 
 #include "support/flat_set.hpp"
+#include "support/generation.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -137,26 +138,14 @@ struct Store {
 
   // Frees the young nodes (id >= from) that are not marked; clears marks.
   size_t sweep(uint64_t from) {
-    if (young.empty()) return 0;
-    set.erase_if([&](const Node* n) { return n->id >= from && !n->marked; });
-    size_t keep = 0, freed = 0;
-    for (Node* n : young) {
-      if (n->marked) {
-        n->marked = false;
-        young[keep++] = n;
-        continue;
-      }
+    return support::sweep_young(set, young, from, [&](Node* n) {
       if (n->arity > 0 && n->arity <= kFreeArity) {
         free_args[n->arity].push_back(const_cast<T*>(n->args_));
         PG_POISON(n->args_, n->arity * sizeof(T));
       }
-      n->id = 0;  // a freed slot is not young (and is never found: it left the set)
       free_nodes.push_back(n);
       PG_POISON(n, sizeof(Node));
-      ++freed;
-    }
-    young.resize(keep);
-    return freed;
+    });
   }
 };
 
@@ -167,12 +156,7 @@ struct Shard {
   std::mutex m;
   Store store;
 };
-// A young generation: the first id in it (UINT64_MAX: no collection scope
-// open), and counts.
-struct Gen {
-  uint64_t young_from = UINT64_MAX;
-  size_t young = 0, collected = 0;
-};
+using Gen = support::Generation;
 struct Table {
   Shard shards[kShards];
   std::atomic<uint64_t> next_id{0};
@@ -209,10 +193,7 @@ T intern(Kind kind, Sym name, const Num* num, std::span<const T> args) {
     if (const Node* found = pv->store.set.find(k.hash, match)) return found;
     Node* n = pv->store.alloc(kind, name, num, args, k.hash, ++pv->next_id);
     n->op = classify(kind, name, args.size());
-    if (n->id >= pv->gen.young_from) {
-      pv->store.young.push_back(n);
-      ++pv->gen.young;
-    }
+    if (pv->gen.track(n->id)) pv->store.young.push_back(n);
     pv->store.set.insert(n->hash, n);
     return n;
   }
@@ -234,10 +215,7 @@ T intern(Kind kind, Sym name, const Num* num, std::span<const T> args) {
   }
   Node* n = sh.store.alloc(kind, name, num, args, k.hash, tb.next_id.fetch_add(1, std::memory_order_relaxed) + 1);
   n->op = classify(kind, name, args.size());
-  if (n->id >= tb.gen.young_from) {
-    sh.store.young.push_back(n);
-    ++tb.gen.young;
-  }
+  if (tb.gen.track(n->id)) sh.store.young.push_back(n);
   sh.store.set.insert(n->hash, n);
   if (g_threads) seen.insert(n->hash, n);
   return n;
@@ -457,17 +435,12 @@ uint64_t next_id() { return tl_private ? tl_private->next_id : table().next_id.l
 }  // namespace
 
 bool open() {
-  Gen& g = gen();
-  if ((g_threads && !tl_private) || g.young_from != UINT64_MAX) return false;
-  g.young_from = next_id() + 1;
-  g.young = 0;
-  return true;
+  if (g_threads && !tl_private) return false;
+  return gen().open(next_id());
 }
 
 void close() {
-  Gen& g = gen();
-  g.young_from = UINT64_MAX;
-  g.young = 0;
+  gen().close();
   if (Private* pv = tl_private) {
     pv->store.young.clear();
   } else {
@@ -475,7 +448,7 @@ void close() {
   }
 }
 
-bool is_open() { return gen().young_from != UINT64_MAX; }
+bool is_open() { return gen().is_open(); }
 size_t young_count() { return gen().young; }
 
 void mark(T t) {
@@ -497,20 +470,19 @@ void mark(T t) {
   }
 }
 
-bool dead(T t) { return t->id >= gen().young_from && !t->marked; }
+bool dead(T t) { return gen().young_id(t->id) && !t->marked; }
 
 size_t sweep() {
   Gen& g = gen();
+  if (!g.is_open()) return 0;
   const uint64_t from = g.young_from;
-  if (from == UINT64_MAX) return 0;
   size_t freed = 0;
   if (Private* pv = tl_private) {
     freed = pv->store.sweep(from);
   } else {
     for (Shard& sh : table().shards) freed += sh.store.sweep(from);
   }
-  g.young -= freed;
-  g.collected += freed;
+  g.freed(freed);
   if (freed) clear_small_cache();
   return freed;
 }

@@ -1,6 +1,7 @@
 #include "semantics/state.hpp"
 
 #include "support/flat_set.hpp"
+#include "support/generation.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -42,22 +43,10 @@ struct Store {
   }
 
   size_t sweep(uint64_t from) {
-    if (young.empty()) return 0;
-    set.erase_if([&](const StateNode* n) { return n->id >= from && !n->marked; });
-    size_t keep = 0, freed = 0;
-    for (StateNode* n : young) {
-      if (n->marked) {
-        n->marked = false;
-        young[keep++] = n;
-        continue;
-      }
-      n->id = 0;
+    return support::sweep_young(set, young, from, [&](StateNode* n) {
       n->kv.clear();
       free.push_back(n);
-      ++freed;
-    }
-    young.resize(keep);
-    return freed;
+    });
   }
 };
 
@@ -66,10 +55,7 @@ struct Shard {
   std::mutex m;
   Store store;
 };
-struct Gen {
-  uint64_t young_from = UINT64_MAX;
-  size_t young = 0, collected = 0;
-};
+using Gen = support::Generation;
 struct Table {
   Shard shards[kShards];
   std::atomic<uint64_t> next_id{0};
@@ -102,10 +88,7 @@ State intern(StateNode&& n) {
     if (const StateNode* f = pv->store.set.find(n.hash, match)) return f;
     StateNode* slot = pv->store.alloc(std::move(n));
     slot->id = ++pv->next_id;
-    if (slot->id >= pv->gen.young_from) {
-      pv->store.young.push_back(slot);
-      ++pv->gen.young;
-    }
+    if (pv->gen.track(slot->id)) pv->store.young.push_back(slot);
     pv->store.set.insert(slot->hash, slot);
     return slot;
   }
@@ -125,10 +108,7 @@ State intern(StateNode&& n) {
   }
   StateNode* slot = sh.store.alloc(std::move(n));
   slot->id = tb.next_id.fetch_add(1, std::memory_order_relaxed) + 1;
-  if (slot->id >= tb.gen.young_from) {
-    sh.store.young.push_back(slot);
-    ++tb.gen.young;
-  }
+  if (tb.gen.track(slot->id)) sh.store.young.push_back(slot);
   sh.store.set.insert(slot->hash, slot);
   if (g_lock) seen.insert(slot->hash, slot);
   return slot;
@@ -225,17 +205,12 @@ Gen& gen() { return tl_private ? tl_private->gen : table().gen; }
 }  // namespace
 
 bool open() {
-  Gen& g = gen();
-  if ((g_lock && !tl_private) || g.young_from != UINT64_MAX) return false;
-  g.young_from = (tl_private ? tl_private->next_id : table().next_id.load()) + 1;
-  g.young = 0;
-  return true;
+  if (g_lock && !tl_private) return false;
+  return gen().open(tl_private ? tl_private->next_id : table().next_id.load());
 }
 
 void close() {
-  Gen& g = gen();
-  g.young_from = UINT64_MAX;
-  g.young = 0;
+  gen().close();
   if (tl_private) {
     tl_private->store.young.clear();
   } else {
@@ -254,20 +229,19 @@ void mark(State s) {
   }
 }
 
-bool dead(State s) { return s->id >= gen().young_from && !s->marked; }
+bool dead(State s) { return gen().young_id(s->id) && !s->marked; }
 
 size_t sweep() {
   Gen& g = gen();
+  if (!g.is_open()) return 0;
   const uint64_t from = g.young_from;
-  if (from == UINT64_MAX) return 0;
   size_t freed = 0;
   if (tl_private) {
     freed = tl_private->store.sweep(from);
   } else {
     for (Shard& sh : table().shards) freed += sh.store.sweep(from);
   }
-  g.young -= freed;
-  g.collected += freed;
+  g.freed(freed);
   return freed;
 }
 
