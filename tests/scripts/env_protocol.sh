@@ -22,21 +22,11 @@ PGOLOG=${1:?usage: env_protocol.sh PATH/TO/pgolog}
 export NO_COLOR=1
 exec python3 - "$PGOLOG" <<'PY'
 import json, os, subprocess, sys, tempfile
+sys.path.insert(0, "tests/scripts")
+from checks import ok, finish
 
 pg = sys.argv[1]
 ENV = "python3 tests/env/scripted_env.py"
-passed = failed = 0
-
-def ok(cond, what, detail=""):
-    global passed, failed
-    if cond:
-        passed += 1
-        print("ok:", what)
-    else:
-        failed += 1
-        print("FAIL:", what)
-        if detail:
-            print("   ", str(detail).replace("\n", "\n    "))
 
 def run(prog, env_args, *extra, main=None):
     args = [pg, "run", prog, "--env", f"{ENV} {env_args}", "--format", "json", *extra]
@@ -176,6 +166,5 @@ for main, what in (("main", "wake time 100"), ("never", "no wake time")):
     ok(rc == 0 and end.get("status") == "cut" and close(end.get("t"), 0.5) and wall < 10,
        f"--realtime --horizon 0.5, {what}: cut at t=0.5 after {wall:.1f} s of wall time", out + err)
 
-print(f"{passed} passed, {failed} failed")
-sys.exit(1 if failed else 0)
+finish()
 PY

@@ -15,20 +15,10 @@ PGOLOG=${1:?usage: env_widget_cell.sh PATH/TO/pgolog}
 export NO_COLOR=1
 exec python3 - "$PGOLOG" <<'PY'
 import json, subprocess, sys
+sys.path.insert(0, "tests/scripts")
+from checks import ok, finish
 
 pg = sys.argv[1]
-passed = failed = 0
-
-def ok(cond, what, detail=""):
-    global passed, failed
-    if cond:
-        passed += 1
-        print("ok:", what)
-    else:
-        failed += 1
-        print("FAIL:", what)
-        if detail:
-            print("   ", str(detail).replace("\n", "\n    "))
 
 cases = [(f"--seed {s}", None) for s in range(1, 9)] + [("--seed 1 --flawed", True), ("--seed 1 --good", False)]
 flaws = set()
@@ -66,6 +56,5 @@ for cell_args, forced in cases:
 ok(flaws == {True, False}, "both a flawed and a good widget occurred")
 left = subprocess.run(["pgrep", "-f", "programs/widget_cell.py"], capture_output=True, text=True).stdout.split()
 ok(not left, "no widget_cell process left", left)
-print(f"{passed} passed, {failed} failed")
-sys.exit(1 if failed else 0)
+finish()
 PY

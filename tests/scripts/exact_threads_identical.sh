@@ -15,18 +15,10 @@ PGOLOG=${1:?usage: exact_threads_identical.sh PATH/TO/pgolog}
 export NO_COLOR=1
 exec python3 - "$PGOLOG" <<'PY'
 import json, os, subprocess, sys, tempfile
+sys.path.insert(0, "tests/scripts")
+from checks import ok, finish
 
 pg = sys.argv[1]
-passed = failed = 0
-
-def ok(cond, what, detail=""):
-    global passed, failed
-    if cond:
-        passed += 1
-        print("ok:", what)
-    else:
-        failed += 1
-        print("FAIL:", what, detail)
 
 def queries(args):
     p = subprocess.run([pg, "project"] + args + ["--format", "json"], capture_output=True, text=True, timeout=120)
@@ -58,6 +50,5 @@ for name, args, check in (
         got, err = queries(args + ["--threads", str(k)])
         ok(got == base, f"{name}: --threads {k} prints the same numbers as --threads 1", f"{got} vs {base} {err}")
 
-print(f"{passed} passed, {failed} failed")
-sys.exit(1 if failed else 0)
+finish()
 PY

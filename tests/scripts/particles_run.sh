@@ -55,18 +55,10 @@ proc(main, [send(fork, listen), ?(reg(hear) \\= nil)]).
 PY
 exec python3 - "$PGOLOG" "$TMP" <<'PY'
 import json, math, subprocess, sys
+sys.path.insert(0, "tests/scripts")
+from checks import ok, finish
 
 pg, tmp = sys.argv[1], sys.argv[2]
-passed = failed = 0
-
-def ok(cond, what):
-    global passed, failed
-    if cond:
-        passed += 1
-        print("ok:", what)
-    else:
-        failed += 1
-        print("FAIL:", what)
 
 def run(args):
     p = subprocess.run([pg, "run"] + args + ["--format", "json"], capture_output=True, text=True, timeout=30)
@@ -149,6 +141,5 @@ ok(p.returncode == 2 and "--particles" in p.stderr, f"--particles 0: exit {p.ret
 p = subprocess.run([pg, "run", sp, "--main", "savePaint", "--particles", "10", "--exact"], capture_output=True, text=True, timeout=30)
 ok(p.returncode == 2 and "--exact" in p.stderr, f"--particles with --exact: exit {p.returncode}, {p.stderr.strip()!r}")
 
-print(f"{passed} passed, {failed} failed")
-sys.exit(1 if failed else 0)
+finish()
 PY

@@ -22,19 +22,11 @@ PGOLOG=${1:?usage: run_statistics.sh PATH/TO/pgolog}
 export NO_COLOR=1 PGOLOG_HISTORY=
 exec python3 - "$PGOLOG" <<'PY'
 import json, math, subprocess, sys
+sys.path.insert(0, "tests/scripts")
+from checks import ok, finish
 
 pg = sys.argv[1]
 N = 2000
-passed = failed = 0
-
-def ok(cond, what):
-    global passed, failed
-    if cond:
-        passed += 1
-        print("ok:", what)
-    else:
-        failed += 1
-        print("FAIL:", what)
 
 def project(path, main, queries, extra=()):
     args = [pg, "project", path, "--main", main, "--exact", "--format", "json", *extra]
@@ -112,6 +104,5 @@ hand = {"opened=tiger": 0.0225 / 0.745, "listens=2": 0.745, "listens=4": 0.745 *
 exact = project(tg, "main", list(outcomes), ["--horizon", "60"])
 check("tiger", ends, outcomes, exact, hand)
 
-print(f"{passed} passed, {failed} failed")
-sys.exit(1 if failed else 0)
+finish()
 PY

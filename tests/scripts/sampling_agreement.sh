@@ -32,21 +32,16 @@ PGOLOG=${1:?usage: sampling_agreement.sh PATH/TO/pgolog}
 export NO_COLOR=1 PGOLOG_HISTORY=
 exec python3 - "$PGOLOG" <<'PY'
 import json, math, subprocess, sys
+sys.path.insert(0, "tests/scripts")
+from checks import ok, finish
+import checks
+checks.quiet = True
 
 pg = sys.argv[1]
 Z = 1.959963984540054
 SEEDS = [1, 2, 3]
-passed = failed = 0
 random_checks = 0
 misses = []
-
-def ok(cond, what):
-    global passed, failed
-    if cond:
-        passed += 1
-    else:
-        failed += 1
-        print("FAIL:", what)
 
 def pgolog(args, timeout=60):
     p = subprocess.run([pg] + args, capture_output=True, text=True, timeout=timeout)
@@ -187,6 +182,5 @@ for x in misses:
     print("miss (allowed by chance):", x)
 ok(len(misses) <= m, f"{len(misses)} of {random_checks} random exact values outside their 95% intervals; at most {m} expected (P < 0.001)")
 print(f"exact value inside the 95% interval: {random_checks - len(misses)} of {random_checks} random checks ({len(misses)} misses, at most {m} allowed)")
-print(f"{passed} passed, {failed} failed")
-sys.exit(1 if failed else 0)
+finish()
 PY

@@ -17,18 +17,10 @@ PGOLOG=${1:?usage: sampling_reproducibility.sh PATH/TO/pgolog}
 export NO_COLOR=1 PGOLOG_HISTORY=
 exec python3 - "$PGOLOG" <<'PY'
 import json, re, subprocess, sys
+sys.path.insert(0, "tests/scripts")
+from checks import ok, finish
 
 pg = sys.argv[1]
-passed = failed = 0
-
-def ok(cond, what):
-    global passed, failed
-    if cond:
-        passed += 1
-        print("ok:", what)
-    else:
-        failed += 1
-        print("FAIL:", what)
 
 def run(args):
     return subprocess.run([pg] + args, capture_output=True, text=True, timeout=60)
@@ -95,6 +87,5 @@ try:
 except (json.JSONDecodeError, KeyError) as e:
     ok(False, f"JSON: {e}")
 
-print(f"{passed} passed, {failed} failed")
-sys.exit(1 if failed else 0)
+finish()
 PY

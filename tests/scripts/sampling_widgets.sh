@@ -20,18 +20,10 @@ PGOLOG=${1:?usage: sampling_widgets.sh PATH/TO/pgolog}
 export NO_COLOR=1 PGOLOG_HISTORY=
 exec python3 - "$PGOLOG" <<'PY'
 import json, math, subprocess, sys, time
+sys.path.insert(0, "tests/scripts")
+from checks import ok, finish
 
 pg = sys.argv[1]
-passed = failed = 0
-
-def ok(cond, what):
-    global passed, failed
-    if cond:
-        passed += 1
-        print("ok:", what)
-    else:
-        failed += 1
-        print("FAIL:", what)
 
 exact = {"allDetected": 0.97 ** 20, "detectedCount": 5.4}
 var = {"allDetected": 0.97 ** 20 * (1 - 0.97 ** 20), "detectedCount": 20 * 0.27 * 0.73}
@@ -59,6 +51,5 @@ for threads in ("1", "2"):
         ok(abs(v - e) <= 4 * se, f"threads {threads}: {name}: estimate {v:.4f} within 4 SE ({4 * se:.4f}) of {e:.4f}")
 ok(outs.get("1") is not None and outs.get("1") == outs.get("2"), "--threads 1 and --threads 2 give the same queries")
 
-print(f"{passed} passed, {failed} failed")
-sys.exit(1 if failed else 0)
+finish()
 PY
