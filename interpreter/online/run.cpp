@@ -131,7 +131,7 @@ RunResult<W> run_sim(semantics::Engine& e, belief::Updater<W>& u, belief::Belief
       Resolution r = st.resolve(c);
       for (T p : r.printed) {
         Event ev;
-        ev.t = r.at.s->start;
+        ev.t = c.s->start;  // silent steps take no time (r.at of a jump is already at the wake time)
         ev.source = "print";
         ev.action = p->arg(0);
         sink(ev);
@@ -384,6 +384,8 @@ RunResult<W> run_env(semantics::Engine& e, belief::Updater<W>& u, belief::Belief
       belief::View<W> view(u, b);
       e.set_belief(&view);
       semantics::Turn tr = e.turn(p, s);
+      std::vector<T> prints;
+      if (tr.kind == TurnKind::Silent && tr.printed) e.prints_of(tr.printed, s, prints);  // may read bel
       e.set_belief(nullptr);
       if (tr.kind == TurnKind::Done) {
         finish("final");
@@ -391,12 +393,14 @@ RunResult<W> run_env(semantics::Engine& e, belief::Updater<W>& u, belief::Belief
         return res;
       }
       if (tr.kind == TurnKind::Silent) {
-        if (tr.printed) {
-          Event ev;
-          ev.t = s->start;
-          ev.source = "print";
-          ev.action = tr.printed->arg(0);
-          sink(ev);
+        {
+          for (T pr : prints) {
+            Event ev;
+            ev.t = s->start;
+            ev.source = "print";
+            ev.action = pr->arg(0);
+            sink(ev);
+          }
         }
         p = tr.prog;
         continue;

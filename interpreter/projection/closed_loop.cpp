@@ -74,9 +74,9 @@ Resolution ClosedStepper<W>::resolve(const Config& c) {
     // The world waits: the controller's turn.
     e_.set_belief(&view);
     semantics::Turn tc = e_.turn(ctrl, s);
+    if (tc.kind == TurnKind::Silent && tc.printed) e_.prints_of(tc.printed, s, r.printed);  // may read bel
     e_.set_belief(nullptr);
     if (tc.kind == TurnKind::Silent) {
-      if (tc.printed) r.printed.push_back(tc.printed);
       ctrl = tc.prog;
       continue;
     }

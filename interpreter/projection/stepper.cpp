@@ -47,7 +47,7 @@ Resolution PlainStepper::resolve(const Config& c) {
         r.at = Config{prog, s, c.aux, c.steps};
         return r;
       case TurnKind::Silent:
-        if (t.printed) r.printed.push_back(t.printed);
+        if (t.printed) e_.prints_of(t.printed, s, r.printed);
         prog = t.prog;
         if (++silent > 64) {
           if (!seen.insert(prog).second || silent > 1000000) {

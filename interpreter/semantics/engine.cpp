@@ -608,6 +608,55 @@ bool Engine::final_rec(T p, State s, int depth) {
   return final_rec(expand_call(p), s, depth + 1);
 }
 
+void Engine::prints_of(T p, State s, std::vector<T>& out) {
+  switch (p->op) {
+    case Op::Print:
+      out.push_back(p);
+      return;
+    case Op::Cons:
+      prints_of(p->arg(0), s, out);
+      prints_of(p->arg(1), s, out);
+      return;
+    case Op::If:
+      if (holds(p->arg(0), s))
+        prints_of(p->arg(1), s, out);
+      else if (p->arity == 3)
+        prints_of(p->arg(2), s, out);
+      return;
+    case Op::While:
+      if (holds(p->arg(0), s)) prints_of(p->arg(1), s, out);  // final: its body is
+      return;
+    case Op::Let: {
+      T b = p->arg(0);
+      if (b->op != Op::Eq || !b->arg(0)->is_var()) return;
+      prints_of(ast::subst1(p->arg(1), b->arg(0)->name, value(b->arg(1), s)), s, out);
+      return;
+    }
+    case Op::Foreach: {
+      T b = p->arg(0);
+      auto elems = d_.domain_elems(b->arg(1));
+      if (elems)
+        for (T e : *elems) prints_of(ast::subst1(p->arg(1), b->arg(0)->name, e), s, out);
+      return;
+    }
+    case Op::Conc:
+      prints_of(p->arg(0), s, out);
+      prints_of(p->arg(1), s, out);
+      return;
+    case Op::WithPol:  // final when B is; A's prints were not passed
+      prints_of(p->arg(1), s, out);
+      return;
+    case Op::Nil:
+    case Op::Test:
+    case Op::Prob:
+      return;
+    default:
+      break;
+  }
+  if ((p->is_atom() || p->is_compound()) && !is_action(p) && d_.proc(p->name, p->arity))
+    prints_of(expand_call(p), s, out);
+}
+
 Turn Engine::turn(T prog, State s) {
   Turn r;
   turn_rec(prog, s, 0, false, r);
@@ -668,7 +717,7 @@ void Engine::turn_rec(T p, State s, int depth, bool not_final, Turn& r) {
           r.kind = TurnKind::Silent;
           // [X] is X (see seq): keeps remaining programs canonical so they merge.
           r.prog = rest->op == Op::Cons && rest->arg(1)->op == Op::Nil ? rest->arg(0) : rest;
-          if (h->op == Op::Print) r.printed = h;
+          if (h->op != Op::Nil) r.printed = h;  // prints_of finds any print(T) in it
           return;
         case TurnKind::Silent:
           r.prog = seq(r.prog, rest);

@@ -49,7 +49,7 @@ struct Turn {
   Branch br[2];
   int n = 0;                 // Step: number of branches (1 or 2)
   std::optional<Num> wake;   // Wait: least wake time; nullopt = never
-  T printed = nullptr;       // Silent: a print(T) dropped as a finished head
+  T printed = nullptr;       // Silent: a finished head that was dropped and has print(T)s in it (see prints_of)
 };
 
 class Engine {
@@ -68,6 +68,9 @@ class Engine {
 
   // Final(δ, s).
   bool final(T prog, State s);
+  // The print(T) terms that control passes in a final program (a finished
+  // head being dropped): those on the path that makes it final, in order.
+  void prints_of(T prog, State s, std::vector<T>& out);
   // turn(δ, s) of LANGUAGE.md §4.
   Turn turn(T prog, State s);
 
