@@ -59,7 +59,8 @@ int cmd_project(const std::vector<std::string>& args) {
   if (vm.count("samples") && vm.count("exact"))
     return usage_error("project", "--samples and --exact exclude each other (sampling estimates are floating point)");
   if (vm.count("samples") && vm["samples"].as<uint64_t>() == 0) return usage_error("project", "--samples needs N >= 1");
-  if (vm["threads"].as<unsigned>() == 0) return usage_error("project", "--threads needs K >= 1");
+  if (vm["threads"].as<unsigned>() == 0 || vm["threads"].as<unsigned>() > 256)
+    return usage_error("project", "--threads needs K between 1 and 256");
   std::string file = vm["file"].as<std::string>();
   std::string main = vm["main"].as<std::string>();
 

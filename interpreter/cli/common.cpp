@@ -67,8 +67,26 @@ void print_runtime_error(const semantics::RuntimeError& e) {
 int parse_options(const std::string& cmd, const std::string& usage, const po::options_description& opts,
                   const po::positional_options_description& pos, const std::vector<std::string>& args,
                   po::variables_map& vm) {
+  // Counts and seeds are unsigned: "-5" would wrap around to 2^64 - 5.
+  static const char* const kCounts[] = {"threads", "samples", "seed", "max-steps", "max-configs", "traces", "particles"};
+  for (size_t i = 0; i < args.size(); ++i) {
+    for (const char* c : kCounts) {
+      std::string opt = std::string("--") + c;
+      std::string value;
+      if (args[i] == opt && i + 1 < args.size())
+        value = args[i + 1];
+      else if (args[i].rfind(opt + "=", 0) == 0)
+        value = args[i].substr(opt.size() + 1);
+      else
+        continue;
+      if (!value.empty() && value[0] == '-')
+        return usage_error(cmd, opt + " needs a non-negative integer, got '" + value + "'");
+    }
+  }
   try {
-    po::store(po::command_line_parser(args).options(opts).positional(pos).run(), vm);
+    // No abbreviations: "--hor" is not silently "--horizon".
+    int style = po::command_line_style::default_style & ~po::command_line_style::allow_guessing;
+    po::store(po::command_line_parser(args).options(opts).positional(pos).style(style).run(), vm);
     if (vm.count("help")) {
       po::options_description visible("Options");  // without the positional FILE
       for (auto& o : opts.options())

@@ -225,6 +225,7 @@ Report project_exact_threads(const domain::Domain& d, const std::vector<std::pai
     }
   };
   std::vector<std::thread> pool;
+  threads = static_cast<unsigned>(std::min<size_t>(threads, std::max<size_t>(init.size(), 1)));  // no idle workers
   for (unsigned k = 1; k < threads; ++k) pool.emplace_back(work);
   work();
   for (auto& th : pool) th.join();

@@ -186,7 +186,8 @@ Report project_sampled(const domain::Domain& d, const std::vector<std::pair<Num,
   std::mutex em;
   std::exception_ptr other;
   std::vector<std::thread> ths;
-  for (unsigned t = 1; t < opt.threads; ++t)
+  const unsigned threads = static_cast<unsigned>(std::min<uint64_t>(opt.threads, opt.samples));  // no idle workers
+  for (unsigned t = 1; t < threads; ++t)
     ths.emplace_back([&, t] { worker(d, init, prog, lim, qs, is_prob, opt, next, accs[t], error, eloc, em, done, other); });
   std::atomic<bool> finished{false};
   std::thread progress;
