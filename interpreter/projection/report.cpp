@@ -1,5 +1,8 @@
 #include "projection/report.hpp"
 
+#include <cmath>
+#include <type_traits>
+
 #include "ast/printer.hpp"
 #include "check/checker.hpp"
 
@@ -24,7 +27,15 @@ Sums<W> query_sums(semantics::Engine& e, const Outcome<W>& o, const std::vector<
       if (prob) {
         if (e.holds(q.expr, f.s)) acc += f.w;
       } else {
-        acc += f.w * support::weight_from<W>(e.number_value(q.expr, f.s));
+        Num v = e.number_value(q.expr, f.s);
+        if constexpr (std::is_same_v<W, Rational>) {
+          // An overflow made the value a double; only finite ones have a fraction.
+          if (!v.exact() && !std::isfinite(v.to_double()))
+            throw semantics::RuntimeError{support::Loc{}, "the query '" + q.name + "' has the value " +
+                                                                  v.to_string() + " in a final state (an overflow), " +
+                                                                  "which --exact cannot add up; drop --exact"};
+        }
+        acc += f.w * support::weight_from<W>(v);
       }
     }
     e.set_belief(saved);
