@@ -1,6 +1,7 @@
 #include "projection/exact.hpp"
 
 #include <chrono>
+#include <cstdio>
 #include <fstream>
 #include <memory>
 #include <queue>
@@ -416,10 +417,15 @@ std::vector<Trace> most_probable_runs(Stepper& st, const std::vector<Start>& sta
     size_t start;
     uint64_t steps;
     uint64_t seq;
+    uint64_t depth = 0;  // moves along the run so far
   };
+  // Most probable first; among runs of equal probability the one furthest
+  // along, so that ties (a fair coin: every run has probability 2^-N) are
+  // followed to their end instead of breadth first; then the earlier.
   auto cmp = [](const Item& a, const Item& b) {
     if (a.p != b.p) return a.p < b.p;
-    return a.seq > b.seq;  // earlier first among equals
+    if (a.depth != b.depth) return a.depth < b.depth;
+    return a.seq > b.seq;
   };
   std::priority_queue<Item, std::vector<Item>, decltype(cmp)> pq(cmp);
   uint64_t seq = 0;
@@ -441,7 +447,8 @@ std::vector<Trace> most_probable_runs(Stepper& st, const std::vector<Start>& sta
     std::reverse(t.steps.begin(), t.steps.end());
     out.push_back(std::move(t));
   };
-  uint64_t budget = 5000000;
+  constexpr uint64_t kBudget = 5000000;
+  uint64_t budget = kBudget;
   try {
     while (!pq.empty() && out.size() < k && budget-- > 0) {
       Item it = pq.top();
@@ -461,7 +468,7 @@ std::vector<Trace> most_probable_runs(Stepper& st, const std::vector<Start>& sta
           }
           T tu = ast::compound(ast::names().tupdate, {ast::number(r.time)});
           auto p = std::make_shared<const Path>(Path{it.path, TraceStep{r.time, tu}});
-          pq.push(Item{it.p, it.q, r.at, p, it.start, it.steps, seq++});
+          pq.push(Item{it.p, it.q, r.at, p, it.start, it.steps, seq++, it.depth + 1});
           break;
         }
         case Resolution::Step:
@@ -474,7 +481,7 @@ std::vector<Trace> most_probable_runs(Stepper& st, const std::vector<Start>& sta
             if (r.ch[j].action)
               path = std::make_shared<const Path>(Path{it.path, TraceStep{r.at.s->start, r.ch[j].action}});
             Rational q = it.q * weight_from<Rational>(r.ch[j].p);
-            pq.push(Item{static_cast<double>(q), q, r.ch[j].c, path, it.start, it.steps + 1, seq++});
+            pq.push(Item{static_cast<double>(q), q, r.ch[j].c, path, it.start, it.steps + 1, seq++, it.depth + 1});
           }
           break;
       }
@@ -483,6 +490,11 @@ std::vector<Trace> most_probable_runs(Stepper& st, const std::vector<Start>& sta
     error = e.message;
     error_loc = e.loc;
   }
+  if (error.empty() && out.size() < k && !pq.empty())
+    std::fprintf(stderr,
+                 "pgolog: note: --traces: the search for the most probable runs stopped after %llu steps with %zu "
+                 "of %zu runs\n",
+                 static_cast<unsigned long long>(kBudget), out.size(), k);
   return out;
 }
 
