@@ -2,6 +2,8 @@
 
 #include <fcntl.h>
 #include <poll.h>
+
+#include <optional>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -204,6 +206,23 @@ struct Child {
   int to = -1, from = -1;
   std::string buf;
   bool eof = false;
+  bool reaped = false;
+  int status = 0;
+
+  // The command's exit code if it has ended within wait_ms (-1: killed by a
+  // signal); nullopt while it still runs.
+  std::optional<int> exit_code(int wait_ms) {
+    for (int i = 0; pid > 0 && !reaped; ++i) {
+      if (waitpid(pid, &status, WNOHANG) == pid) {
+        reaped = true;
+        break;
+      }
+      if (i * 10 >= wait_ms) return std::nullopt;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    if (!reaped) return std::nullopt;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
 
   bool start(const std::string& cmd, std::string& err) {
     int in[2], out[2];
@@ -293,11 +312,9 @@ struct Child {
     // The command runs in its own process group (pgid = pid): give it half a
     // second to end after its input closes, then SIGTERM the group, then SIGKILL.
     const pid_t group = pid;
-    bool reaped = false;
     auto alive = [&] {
       if (!reaped) {
-        int st;
-        if (waitpid(pid, &st, WNOHANG) == pid) reaped = true;
+        if (waitpid(pid, &status, WNOHANG) == pid) reaped = true;
       }
       return kill(-group, 0) == 0;
     };
@@ -312,7 +329,8 @@ struct Child {
       kill(-group, SIGTERM);
       if (!wait_gone(1000)) kill(-group, SIGKILL);
     }
-    if (!reaped) waitpid(pid, nullptr, 0);
+    if (!reaped) waitpid(pid, &status, 0);
+    reaped = true;
     pid = -1;
     if (from >= 0) close(from);
     from = -1;
@@ -465,6 +483,14 @@ RunResult<W> run_env(semantics::Engine& e, belief::Updater<W>& u, belief::Belief
         continue;
       }
       if (got < 0) {
+        // A command that failed (not found: 127) is an error, not a plan that got stuck.
+        auto code = child.exit_code(500);
+        if (code && *code != 0) {
+          res.message = "the environment command exited with status " + std::to_string(*code) +
+                        (*code == 127 ? " (command not found?)" : "") + ": '" + opt.env_command + "'";
+          finish("error");
+          return res;
+        }
         res.message = "the environment closed its output while the program was waiting";
         finish("blocked");
         return res;

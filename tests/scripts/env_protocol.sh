@@ -166,5 +166,13 @@ for main, what in (("main", "wake time 100"), ("never", "no wake time")):
     ok(rc == 0 and end.get("status") == "cut" and close(end.get("t"), 0.5) and wall < 10,
        f"--realtime --horizon 0.5, {what}: cut at t=0.5 after {wall:.1f} s of wall time", out + err)
 
+# 10. an environment command that does not exist: status error, exit 1, the
+# shell's exit status 127 named (it used to end "blocked" with exit 0)
+p = subprocess.run([pg, "run", SP, "--env", "/nonexistent/env-command", "--format", "json"],
+                   capture_output=True, text=True, timeout=30)
+last = json.loads(p.stdout.splitlines()[-1]) if p.stdout.strip() else {}
+ok(p.returncode == 1 and last.get("status") == "error" and "status 127" in last.get("message", ""),
+   "--env with a missing command: status error, exit 1, 'status 127'", p.stdout + p.stderr)
+
 finish()
 PY
