@@ -106,6 +106,20 @@ void worker(const domain::Domain& d, const std::vector<std::pair<Num, State>>& i
       }
       uint64_t steps = 0, same_time = 0;
       for (;;) {
+        if (collect && young() > threshold) {
+          // Within a long run: the run's configuration and the starts are live.
+          ast::gc::mark(c.prog);
+          semantics::state_gc::mark(c.s);
+          for (auto& s0 : starts) {
+            ast::gc::mark(s0.c.prog);
+            semantics::state_gc::mark(s0.c.s);
+          }
+          e.prune_dead();
+          acc.stats.collected += semantics::state_gc::sweep();
+          acc.stats.collected += ast::gc::sweep();
+          ++acc.stats.collections;
+          threshold = std::max<size_t>(lim.collect_min, 2 * young());
+        }
         Resolution res = st->resolve(c);
         ++acc.stats.configurations;
         if (res.kind == Resolution::Final) {

@@ -1,6 +1,7 @@
 #include "semantics/engine.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "ast/printer.hpp"
 
@@ -385,7 +386,11 @@ std::optional<Num> Engine::wake(T f, State s) {
   std::vector<Num> th;
   collect_thresholds(f, s, th);
   const Num now = s->start;
-  th.erase(std::remove_if(th.begin(), th.end(), [&](const Num& x) { return x <= now; }), th.end());
+  // Thresholds at or before now, and infinite or undefined ones (an overflow):
+  // a test that could hold only at infinity never wakes.
+  th.erase(std::remove_if(th.begin(), th.end(),
+                          [&](const Num& x) { return x.is_nan() || !std::isfinite(x.to_double()) || x <= now; }),
+           th.end());
   std::sort(th.begin(), th.end(), [](const Num& a, const Num& b) { return a < b; });
   th.erase(std::unique(th.begin(), th.end(), [](const Num& a, const Num& b) { return a == b; }), th.end());
   auto open_error = [&](const Num& from) {
