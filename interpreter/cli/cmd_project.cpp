@@ -100,14 +100,14 @@ int cmd_project(const std::vector<std::string>& args) {
     } else if (secs > 10 && !progress_shown) {
       progress_shown = true;
       std::cerr << "pgolog project: note: still projecting after 10 s (model time " << t.to_string()
-                << "); a loop that can run forever needs --horizon T or --max-steps N\n";
+                << "); if the program can loop forever, give --horizon T or --max-steps N\n";
     }
   };
   if (!lim.horizon && !lim.max_steps && tty)
     lim.on_progress = [&, inner = lim.on_progress](const support::Num& t, uint64_t live, double secs) {
       inner(t, live, secs);
       if (secs > 10 && secs < 12.5)
-        std::cerr << "\npgolog project: note: a loop that can run forever needs --horizon T or --max-steps N (Ctrl-C stops)\n";
+        std::cerr << "\npgolog project: note: if the program can loop forever, give --horizon T or --max-steps N (Ctrl-C stops)\n";
     };
   semantics::Engine e(d);
   try {

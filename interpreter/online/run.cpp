@@ -115,6 +115,8 @@ RunResult<W> run_sim(semantics::Engine& e, belief::Updater<W>& u, belief::Belief
   std::mt19937_64 g(projection::mix_seed(opt.seed, 0));
   auto wall0 = std::chrono::steady_clock::now();
   Num t0 = truth_state->start;
+  Num last_time = t0;
+  uint64_t same_time = 0;  // steps since time last moved (a loop without progress)
   auto finish = [&](const char* status, const Config& at) {
     res.status = status;
     res.truth = at.s;
@@ -171,6 +173,17 @@ RunResult<W> run_sim(semantics::Engine& e, belief::Updater<W>& u, belief::Belief
           if (opt.max_steps && res.steps >= *opt.max_steps) {
             finish("cut", r.at);
             return res;
+          }
+          if (r.at.s->start == last_time) {
+            if (++same_time > 1000000) {
+              std::string what = "the program";
+              support::Loc l = projection::describe_loop(r.at.prog, what);
+              throw semantics::RuntimeError{
+                  l, "no progress: " + what + " takes more than 1000000 steps without time passing (an infinite loop?)"};
+            }
+          } else {
+            last_time = r.at.s->start;
+            same_time = 0;
           }
           ++res.steps;
           int pick = r.n - 1;
