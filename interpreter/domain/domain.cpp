@@ -348,6 +348,13 @@ struct Loader {
       }
       std::filesystem::path path(ast::sym_name(p->name));
       if (path.is_relative() && !base_dir.empty()) path = std::filesystem::path(base_dir) / path;
+      std::error_code ec;
+      if (std::filesystem::is_directory(path, ec)) {
+        diags.error(s.args[0].loc, "cannot include '" + path.string() + "': it is a directory");
+        return;
+      }
+      std::string canon = std::filesystem::weakly_canonical(path, ec).string();
+      if (!ec && !d.files.insert(canon).second) return;  // already read
       std::ifstream in(path, std::ios::binary);
       if (!in) {
         diags.error(s.args[0].loc, "cannot read included file '" + path.string() + "'");
@@ -415,6 +422,11 @@ bool load_file(Domain& d, const std::string& path, support::Diagnostics& diags, 
     std::stringstream ss;
     ss << in.rdbuf();
     text = ss.str();
+  }
+  if (path != "-") {
+    std::error_code ec;
+    std::string canon = std::filesystem::weakly_canonical(path, ec).string();
+    if (!ec) d.files.insert(canon);
   }
   return load_text(d, path == "-" ? "<stdin>" : path, text, diags, opt);
 }

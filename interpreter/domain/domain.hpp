@@ -2,6 +2,7 @@
 // initial values and queries, lowered from the syntax tree to core terms.
 #pragma once
 #include <map>
+#include <set>
 #include <memory>
 #include <optional>
 #include <string>
@@ -97,6 +98,10 @@ class Domain {
   std::vector<ProcessDecl> processes;
   std::vector<QueryDecl> queries;
   std::vector<std::pair<T, Loc>> observable_decls;
+  // Files loaded so far, by canonical path: an include of one of them is
+  // skipped (each file is read once, so a file included from two places, or
+  // a cycle of includes, defines nothing twice).
+  std::set<std::string> files;
   // Every clause read, in order (syntax kept for the checker).
   std::vector<std::unique_ptr<syntax::SynTerm>> clauses;
 
