@@ -78,20 +78,25 @@ void worker(const domain::Domain& d, const std::vector<std::pair<Num, State>>& i
   const bool collect = !opt.closed_loop && ast::gc::open() && semantics::state_gc::open();
   size_t threshold = lim.collect_min ? lim.collect_min : SIZE_MAX;
   auto young = [] { return ast::gc::young_count() + semantics::state_gc::young_count(); };
+  // Collects when due: live are the starting configurations and, within a
+  // run, the run's current configuration.
+  auto collect_if_due = [&](const Config* current) {
+    if (!collect || young() <= threshold) return;
+    auto mark = [](const Config& c) {
+      ast::gc::mark(c.prog);
+      semantics::state_gc::mark(c.s);
+    };
+    if (current) mark(*current);
+    for (auto& s0 : starts) mark(s0.c);
+    e.prune_dead();
+    acc.stats.collected += semantics::state_gc::sweep();
+    acc.stats.collected += ast::gc::sweep();
+    ++acc.stats.collections;
+    threshold = std::max<size_t>(lim.collect_min, 2 * young());
+  };
   try {
     for (;;) {
-      if (collect && young() > threshold) {
-        // Between runs only the starting configurations are live.
-        for (auto& s0 : starts) {
-          ast::gc::mark(s0.c.prog);
-          semantics::state_gc::mark(s0.c.s);
-        }
-        e.prune_dead();
-        acc.stats.collected += semantics::state_gc::sweep();
-        acc.stats.collected += ast::gc::sweep();
-        ++acc.stats.collections;
-        threshold = std::max<size_t>(lim.collect_min, 2 * young());
-      }
+      collect_if_due(nullptr);
       uint64_t i = next.fetch_add(1);
       if (i >= opt.samples) break;
       std::mt19937_64 g(mix_seed(opt.seed, i));
@@ -106,20 +111,7 @@ void worker(const domain::Domain& d, const std::vector<std::pair<Num, State>>& i
       }
       uint64_t steps = 0, same_time = 0;
       for (;;) {
-        if (collect && young() > threshold) {
-          // Within a long run: the run's configuration and the starts are live.
-          ast::gc::mark(c.prog);
-          semantics::state_gc::mark(c.s);
-          for (auto& s0 : starts) {
-            ast::gc::mark(s0.c.prog);
-            semantics::state_gc::mark(s0.c.s);
-          }
-          e.prune_dead();
-          acc.stats.collected += semantics::state_gc::sweep();
-          acc.stats.collected += ast::gc::sweep();
-          ++acc.stats.collections;
-          threshold = std::max<size_t>(lim.collect_min, 2 * young());
-        }
+        collect_if_due(&c);
         Resolution res = st->resolve(c);
         ++acc.stats.configurations;
         if (res.kind == Resolution::Final) {
