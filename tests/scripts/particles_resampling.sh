@@ -29,6 +29,8 @@ PGOLOG=${1:?usage: particles_resampling.sh PATH/TO/pgolog}
 export NO_COLOR=1 PGOLOG_HISTORY=
 exec python3 - "$PGOLOG" <<'PY'
 import json, math, subprocess, sys
+sys.path.insert(0, "tests/scripts")
+from checks import ok, finish
 
 pg = sys.argv[1]
 F = "tests/golden/sampling/particles_widgets.pg"
@@ -47,13 +49,6 @@ for seed in range(1, 21):
     vals.append(v)
     if v is not None and abs(v - p) <= tol:
         good += 1
-passed = failed = 0
-if good >= 18:
-    passed += 1
-    print(f"ok: Bel(fl(w1)) after the first ok within {tol:.4f} of 3/73 in {good} of 20 seeds")
-else:
-    failed += 1
-    print(f"FAIL: Bel(fl(w1)) after the first ok within {tol:.4f} of 3/73 in only {good} of 20 seeds: {vals}")
-print(f"{passed} passed, {failed} failed")
-sys.exit(1 if failed else 0)
+ok(good >= 18, f"Bel(fl(w1)) after the first ok within {tol:.4f} of 3/73 in {good} of 20 seeds", vals)
+finish()
 PY

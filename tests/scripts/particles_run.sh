@@ -37,13 +37,8 @@ trap 'rm -rf "$TMP"' EXIT
 python3 - "$TMP" <<'PY'
 import sys
 d = sys.argv[1]
-with open(f"{d}/look.pg", "w") as f:
-    ps = ", ".join(f"p{i}" for i in range(1, 201))
-    f.write(f"domain(place, [{ps}]).\nfluent(pos, place).\n")
-    f.write("initially(pos, [" + ", ".join(f"1 : p{i}" for i in range(1, 201)) + "]).\n")
-    ins = " v ".join(f"pos = p{i}" for i in range(1, 11))
-    f.write(f"proc(lookProc, [waitTime(1), if({ins}, reply(look, yes), reply(look, no))]).\n")
-    f.write("process(look, lookProc).\nproc(main, [send(fork, look), ?(reg(look) \\= nil)]).\n")
+import shutil
+shutil.copy("tests/data/look200.pg", f"{d}/look.pg")  # 200 places, yes in p1..p10
 with open(f"{d}/two.pg", "w") as f:
     f.write("""domain(door, [left, right]).
 fluent(tiger, door).

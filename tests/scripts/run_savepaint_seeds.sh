@@ -23,8 +23,9 @@ trap 'rm -rf "$TMP"' EXIT
 seq 1 300 | xargs -P 2 -I{} sh -c '"$0" run programs/shipreject.pg --main savePaint --seed {} --format json > "$1/{}.jsonl" 2>"$1/{}.err"; echo $? > "$1/{}.rc"' "$PGOLOG" "$TMP"
 exec python3 - "$TMP" <<'PY'
 import json, os, sys
+sys.path.insert(0, "tests/scripts")
+from checks import ok, finish
 d = sys.argv[1]
-passed = failed = 0
 counts = {}
 problems = []
 for s in range(1, 301):
@@ -50,21 +51,9 @@ for s in range(1, 301):
     if er != (fl and ok_all): why.append("er")
     if why:
         problems.append((s, why))
-if problems:
-    failed += 1
-    print("FAIL: runs not as expected:")
-    for s, why in problems[:10]:
-        print(f"  seed {s}: {'; '.join(why)}")
-else:
-    passed += 1
-    print("ok: 300 runs end final with 1 to 3 inspections, at t = 10n+40, ship iff all ok")
+ok(not problems, "300 runs end final with 1 to 3 inspections, at t = 10n+40, ship iff all ok",
+   "\n".join(f"seed {s}: {'; '.join(why)}" for s, why in problems[:10]))
 for n in (1, 2, 3):
-    if counts.get(n, 0) > 0:
-        passed += 1
-        print(f"ok: {counts[n]} runs with {n} inspection(s)")
-    else:
-        failed += 1
-        print(f"FAIL: no run with {n} inspection(s): {counts}")
-print(f"{passed} passed, {failed} failed")
-sys.exit(1 if failed else 0)
+    ok(counts.get(n, 0) > 0, f"{counts.get(n, 0)} runs with {n} inspection(s)", counts)
+finish()
 PY
