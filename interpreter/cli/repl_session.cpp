@@ -21,6 +21,9 @@
 
 #include "ast/printer.hpp"
 #include "check/checker.hpp"
+#include "cli/repl_display.hpp"
+#include "cli/repl_model_change.hpp"
+#include "cli/repl_project_options.hpp"
 #include "cli/report_output.hpp"
 #include "cli/run_output.hpp"
 #include "grammar/parser.hpp"
@@ -50,6 +53,7 @@ enum class Cmd { Decl, Bel, Do, Observe, Time, Belief, Project, Run };
 
 Cmd classify(const SynTerm& c) {
   if (c.kind == SynKind::Atom && !c.quoted && c.name == "belief") return Cmd::Belief;
+  if (c.kind == SynKind::Compound && c.args.size() == 2 && c.name == "project") return Cmd::Project;
   if (c.kind == SynKind::Compound && c.args.size() == 1) {
     if (c.name == "bel") return Cmd::Bel;
     if (c.name == "do") return Cmd::Do;
@@ -144,24 +148,6 @@ T fold_kernel(T t, T kernel_body, T kernel) {
   return changed ? ast::compound(t->name, args) : t;
 }
 
-// At most `max` characters (UTF-8 code points), with "…" when cut.
-std::string compact(const std::string& s, size_t max = 60) {
-  size_t count = 0;
-  for (size_t i = 0; i < s.size(); ++i) {
-    if ((static_cast<unsigned char>(s[i]) & 0xC0) == 0x80) continue;
-    if (count == max - 1) {
-      // Is there more than one code point left?
-      size_t rest = 0;
-      for (size_t j = i; j < s.size(); ++j)
-        if ((static_cast<unsigned char>(s[j]) & 0xC0) != 0x80) ++rest;
-      if (rest > 1) return s.substr(0, i) + "…";
-      return s;
-    }
-    ++count;
-  }
-  return s;
-}
-
 volatile std::sig_atomic_t g_child_running = 0;
 
 // Runs f in a child process on a terminal, so that Ctrl-C (which reaches the
@@ -246,6 +232,45 @@ struct Ops {
     return true;
   }
 
+  // The watched formulas' beliefs now, in the order they were added.
+  static std::vector<W> watch_values(Session& s) {
+    std::vector<W> out;
+    for (auto& w : s.st_.watches) out.push_back(upd(s).bel(cur(s), w.f));
+    return out;
+  }
+
+  // The watched beliefs: JSON members "bel" (keys as typed) and, under
+  // :exact, "exact"; or text lines "  bel(F) = p".
+  static void watches_json(Session& s, json& j) {
+    if (s.st_.watches.empty()) return;
+    std::vector<W> v = watch_values(s);
+    json b = json::object(), x = json::object();
+    for (size_t i = 0; i < v.size(); ++i) {
+      b[s.st_.watches[i].text] = support::json_round(support::to_double(v[i]));
+      x[s.st_.watches[i].text] = support::exact_text(v[i]);
+    }
+    j["bel"] = b;
+    if (s.exact_) j["exact"] = x;
+  }
+  static void watches_text(Session& s) {
+    std::vector<W> v = watch_values(s);
+    for (size_t i = 0; i < v.size(); ++i)
+      std::cout << "  bel(" << ast::show(s.st_.watches[i].f) << ") = " << weight_text(v[i], s.exact_) << "\n";
+  }
+  // After a command that changed the belief but printed no event: the watched
+  // beliefs as {"t": ..., "bel": {...}} or as text lines.
+  static void print_watches(Session& s) {
+    if (s.st_.watches.empty()) return;
+    if (s.json_) {
+      json j;
+      j["t"] = time_json(s.st_.now);
+      watches_json(s, j);
+      std::cout << j.dump() << "\n";
+    } else {
+      watches_text(s);
+    }
+  }
+
   static void event_out(Session& s, const char* source, T g, size_t n, const std::string& text) {
     if (s.json_) {
       json j;
@@ -253,9 +278,11 @@ struct Ops {
       j["source"] = source;
       j["action"] = ast::show(g);
       j["configurations"] = n;
+      watches_json(s, j);
       std::cout << j.dump() << "\n";
     } else {
       std::cout << text << "\n";
+      watches_text(s);
     }
   }
 
@@ -266,7 +293,7 @@ struct Ops {
       case Cmd::Observe: return observe(s, c.args[0]);
       case Cmd::Time: return time(s, c.args[0]);
       case Cmd::Belief: return belief_table(s);
-      case Cmd::Project: return project(s, c.args[0]);
+      case Cmd::Project: return project(s, c.args[0], c.args.size() > 1 ? &c.args[1] : nullptr);
       case Cmd::Run: return run(s, c.args[0]);
       case Cmd::Decl: break;
     }
@@ -444,10 +471,20 @@ struct Ops {
     for (auto& n : differ) head.push_back(n);
     head.push_back("process model");
     rows.push_back(head);
+    // Process models: kernelProc folded unless that makes two different
+    // models read the same; cut, but never two different ones to one text.
+    std::vector<std::string> models;
+    std::map<std::string, std::set<T>> by_text;
+    for (auto* en : es) by_text[ast::show(fold_kernel(en->ll, kernel_body, kernel))].insert(en->ll);
+    for (auto* en : es) {
+      std::string folded = ast::show(fold_kernel(en->ll, kernel_body, kernel));
+      models.push_back(by_text[folded].size() > 1 ? ast::show(en->ll) : folded);
+    }
+    models = distinct_cuts(models);
     for (size_t i = 0; i < es.size(); ++i) {
       std::vector<std::string> r{weight_text(es[i]->w, s.exact_)};
       for (auto& n : differ) r.push_back(ast::show(vals[n][i]));
-      r.push_back(compact(ast::show(fold_kernel(es[i]->ll, kernel_body, kernel))));
+      r.push_back(models[i]);
       rows.push_back(r);
     }
     std::vector<size_t> width(head.size(), 0);
@@ -470,7 +507,8 @@ struct Ops {
     return true;
   }
 
-  static bool project(Session& s, const SynTerm& arg) {
+  // project(P) and project(P, Options) (see repl_project_options.hpp).
+  static bool project(Session& s, const SynTerm& arg, const SynTerm* opts) {
     const domain::Domain& d = *s.st_.model->d;
     support::Diagnostics diags;
     T p = domain::lower(arg, diags);
@@ -478,12 +516,20 @@ struct Ops {
     bool closed = !diags.has_errors() && uses_bel(d, p, seen);
     check::check_program_term(d, arg, closed, diags);
     if (!lower(s, arg, diags, p)) return false;
-    std::vector<projection::QuerySpec> qs;
-    for (auto& q : d.queries) qs.push_back({q.name, q.expr});
+    ProjectOptions po;
+    po.queries = domain_queries(d);
+    if (opts) {
+      if (!read_project_options(d, *s.st_.model->e, cur(s)->entries[0].s, s.st_.now, *opts, po, diags)) {
+        s.print_diags(diags);
+        return false;
+      }
+      s.print_diags(diags);  // warnings
+    }
+    const std::vector<projection::QuerySpec>& qs = po.queries;
     return guarded(s.interactive_, [&]() -> bool {
       try {
         projection::Report r = projection::project_from_belief<W>(*s.st_.model->e, upd(s), cur(s), p, closed,
-                                                                  projection::Limits{}, qs, s.exact_);
+                                                                  po.lim, qs, s.exact_);
         r.program = ast::show(p);
         if (s.json_) {
           print_json(r, s.exact_, false);
@@ -669,14 +715,195 @@ bool Session::apply_domain_change(std::vector<Source> srcs, size_t first_new, co
   std::vector<std::string> redefined;
   auto m = build(srcs, first_new, redefined);
   if (!m) return false;
-  bool moved = !st_.history.empty() || st_.now != Num(0);
+  // Whether the new files change the model: by their clauses.
+  std::string why;
+  for (size_t i = first_new; i < srcs.size() && why.empty(); ++i) {
+    support::Diagnostics ignored;
+    auto cl = syntax::parse_file(srcs[i].id, ignored);
+    std::vector<const SynTerm*> ptrs;
+    for (auto& c : cl) ptrs.push_back(&c);
+    why = model_change(*st_.model->d, *m->d, ptrs);
+  }
   st_.sources = std::move(srcs);
-  st_.model = m;
-  reset_belief();
   for (auto& w : what) message(w);
   for (auto& r : redefined) message("redefined " + r);
-  if (moved) message("belief reset to the initial belief (t=0)");
+  install_model(m, why);
   return true;
+}
+
+void Session::install_model(std::shared_ptr<Model> m, const std::string& why) {
+  bool moved = !st_.history.empty() || st_.now != Num(0);
+  st_.model = m;
+  st_.bd = m->b0d;
+  st_.br = m->b0r;
+  bool kept = why.empty() && replay(exact_);
+  if (!kept) reset_belief();
+  recheck_watches();
+  if (!moved) return;
+  if (kept) {
+    size_t n = exact_ ? st_.br->entries.size() : st_.bd->entries.size();
+    message(fmt::format("belief kept at t={} ({} configuration{}): the model is unchanged", st_.now.to_string(), n,
+                        n == 1 ? "" : "s"));
+  } else {
+    message("belief reset to the initial belief (t=0): " + (why.empty() ? "the history does not replay" : why));
+    print_watches();
+  }
+}
+
+Num Session::history_time() const {
+  Num t(0);
+  for (auto& ev : st_.history) t = ev.t;
+  return t;
+}
+
+bool Session::undo(support::Loc at) {
+  if (st_.history.empty()) {
+    error(at, "nothing to undo: no do, observe or time since the belief was last reset");
+    return false;
+  }
+  Event ev = st_.history.back();
+  st_.history.pop_back();
+  if (!replay(exact_)) {
+    error(at, "cannot replay the belief's history without its last event");
+    return false;
+  }
+  st_.now = history_time();
+  std::string what = ev.observe ? "observe(" + ast::show(ev.g) + ")"
+                     : ev.g->op == Op::TUpdate ? "time(" + ast::show(ev.g->args()[0]) + ")"
+                                               : "do(" + ast::show(ev.g) + ")";
+  size_t n = exact_ ? st_.br->entries.size() : st_.bd->entries.size();
+  if (json_) {
+    json j;
+    j["undone"] = what;
+    j["t"] = time_json(st_.now);
+    j["configurations"] = n;
+    if (exact_)
+      Ops<Rational>::watches_json(*this, j);
+    else
+      Ops<double>::watches_json(*this, j);
+    std::cout << j.dump() << "\n";
+    return true;
+  }
+  std::cout << fmt::format("undid {}: back at t={} ({} configuration{})\n", what, st_.now.to_string(), n,
+                           n == 1 ? "" : "s");
+  if (exact_)
+    Ops<Rational>::watches_text(*this);
+  else
+    Ops<double>::watches_text(*this);
+  return true;
+}
+
+T Session::meta_formula(uint32_t id, size_t off, const std::string& text) {
+  // The formula is parsed in place: a copy of the input with the meta command
+  // blanked out, so that columns in diagnostics are those of the input.
+  const support::SourceFile& sf = support::sources().get(id);
+  std::string blanked = std::string(off, ' ') + text;
+  uint32_t fid = support::sources().add(sf.name, "", blanked);
+  support::Diagnostics diags;
+  SynTerm syn;
+  if (!syntax::parse_term(fid, syn, diags)) {
+    print_diags(diags);
+    return nullptr;
+  }
+  const domain::Domain& d = *st_.model->d;
+  check::check_expression(d, syn, diags);
+  T f = domain::lower(syn, diags);
+  if (diags.has_errors()) {
+    print_diags(diags);
+    return nullptr;
+  }
+  print_diags(diags);
+  if (!check::is_formula(d, f)) {
+    bool unknown = (f->is_atom() || f->is_compound()) && f->op == Op::User && !d.fluent(f->name, f->arity);
+    error(syn.loc, "':watch' needs a formula, but '" + ast::show(f) + "' is " +
+                       (unknown ? "not a declared fluent" : "a value, not a formula"));
+    return nullptr;
+  }
+  return f;
+}
+
+bool Session::watch(const std::string& arg, support::Loc at, uint32_t id) {
+  (void)at;
+  if (arg.empty()) {
+    if (st_.watches.empty()) {
+      message("no watched formulas (':watch F' adds one)");
+      return true;
+    }
+    std::string list;
+    for (auto& w : st_.watches) list += (list.empty() ? "" : ", ") + std::string("bel(") + ast::show(w.f) + ")";
+    message("watching " + list);
+    return true;
+  }
+  const support::SourceFile& sf = support::sources().get(id);
+  size_t off = sf.text.find(arg, sf.text.find(':'));
+  T f = meta_formula(id, off, arg);
+  if (!f) return false;
+  for (auto& w : st_.watches)
+    if (w.f == f) {
+      message("already watching bel(" + ast::show(f) + ")");
+      return true;
+    }
+  st_.watches.push_back(Watch{arg, f});
+  if (json_) {
+    message("watching bel(" + ast::show(f) + ")");
+    print_watches();
+  } else {
+    double v = exact_ ? support::to_double(st_.model->ur->bel(st_.br, f)) : st_.model->ud->bel(st_.bd, f);
+    std::string text = support::fmt_num(v);
+    if (exact_) {
+      std::string ex = support::exact_text(st_.model->ur->bel(st_.br, f));
+      if (ex != text) text += " (" + ex + ")";
+    }
+    message("watching bel(" + ast::show(f) + ") = " + text);
+  }
+  return true;
+}
+
+bool Session::unwatch(const std::string& arg, support::Loc at, uint32_t id) {
+  if (arg.empty()) {
+    size_t n = st_.watches.size();
+    st_.watches.clear();
+    message(fmt::format("unwatched {} formula{}", n, n == 1 ? "" : "s"));
+    return true;
+  }
+  const support::SourceFile& sf = support::sources().get(id);
+  size_t off = sf.text.find(arg, sf.text.find(':'));
+  T f = meta_formula(id, off, arg);
+  if (!f) return false;
+  for (size_t i = 0; i < st_.watches.size(); ++i)
+    if (st_.watches[i].f == f) {
+      st_.watches.erase(st_.watches.begin() + static_cast<std::ptrdiff_t>(i));
+      message("unwatched bel(" + ast::show(f) + ")");
+      return true;
+    }
+  error(at, "bel(" + ast::show(f) + ") is not watched (':watch' lists the watched formulas)");
+  return false;
+}
+
+void Session::recheck_watches() {
+  std::vector<Watch> keep;
+  const domain::Domain& d = *st_.model->d;
+  for (auto& w : st_.watches) {
+    uint32_t fid = support::sources().add("<watch>", "", w.text);
+    support::Diagnostics diags;
+    SynTerm syn;
+    bool ok = syntax::parse_term(fid, syn, diags);
+    if (ok) check::check_expression(d, syn, diags);
+    T f = ok && !diags.has_errors() ? domain::lower(syn, diags) : nullptr;
+    if (f && !diags.has_errors() && check::is_formula(d, f)) {
+      keep.push_back(Watch{w.text, f});
+    } else {
+      message("unwatched bel(" + ast::show(w.f) + "): not a formula of the domain any more");
+    }
+  }
+  st_.watches = keep;
+}
+
+void Session::print_watches() {
+  if (exact_)
+    Ops<Rational>::print_watches(*this);
+  else
+    Ops<double>::print_watches(*this);
 }
 
 bool Session::start(const std::vector<std::string>& files) {
@@ -734,12 +961,18 @@ void Session::print_help() {
       "  time(T).                 advance the clock to T (tUpdate(T))\n"
       "  belief.                  the belief state: weight, differing fluents, process model\n"
       "  project(P).              project program P from the current belief\n"
+      "  project(P, [horizon(T), max_steps(N), query(F)]).   ... with options\n"
       "  run(P).                  run P online against a simulated world drawn from the belief\n"
-      "  proc(...). fluent(...).  any declaration adds to the domain (and resets the belief)\n"
+      "  proc(...). fluent(...).  any declaration adds to the domain; one that changes the\n"
+      "                           model (not a procedure of the plan, a query) resets the belief\n"
       "meta commands:\n"
       "  :load FILE               load another file\n"
       "  :reload                  re-read the loaded files (drops clauses typed in)\n"
       "  :reset                   back to the initial belief at t=0\n"
+      "  :undo                    take back the last do, observe or time\n"
+      "  :watch F                 print bel(F) after every command that changes the belief\n"
+      "  :watch                   list the watched formulas\n"
+      "  :unwatch F, :unwatch     stop watching F, or every formula\n"
       "  :exact                   toggle exact rational arithmetic\n"
       "  :seed N                  random seed of run(P) (default 0)\n"
       "  :format json|text        output format\n"
@@ -844,8 +1077,12 @@ bool Session::meta(const std::string& line, uint32_t id) {
     if (!no_arg()) return false;
     reset_belief();
     message("belief reset to the initial belief (t=0)");
+    print_watches();
     return true;
   }
+  if (cmd == ":undo" || cmd == ":u") return no_arg() && undo(cmd_loc);
+  if (cmd == ":watch" || cmd == ":w") return watch(arg, arg_loc, id);
+  if (cmd == ":unwatch") return unwatch(arg, arg_loc, id);
   if (cmd == ":load" || cmd == ":l") {
     std::string path = arg;
     if (path.size() >= 2 && (path[0] == '\'' || path[0] == '"') && path.back() == path[0])
@@ -920,10 +1157,10 @@ bool Session::clauses(uint32_t id) {
       auto m = build(srcs, srcs.size() - 1, redefined);
       ok = m != nullptr;
       if (ok) {
-        bool moved = !st_.history.empty() || st_.now != Num(0);
+        std::vector<const SynTerm*> added;
+        for (size_t k : pending) added.push_back(&cl[k]);
+        std::string why = model_change(*st_.model->d, *m->d, added);
         st_.sources = srcs;
-        st_.model = m;
-        reset_belief();
         for (auto& w : plain) {
           bool defines = w[0] == 'D';
           std::string desc = w.substr(2);
@@ -931,7 +1168,7 @@ bool Session::clauses(uint32_t id) {
                     std::find(redefined_domains.begin(), redefined_domains.end(), desc) != redefined_domains.end();
           message((defines ? (re ? "redefined " : "defined ") : "added ") + desc);
         }
-        if (moved) message("belief reset to the initial belief (t=0)");
+        install_model(m, why);
       }
     }
     pending.clear();

@@ -37,11 +37,18 @@ struct Source {
   std::vector<size_t> pick;  // typed: indices of the declaration clauses
 };
 
-// An event the belief went through since the last reset (replayed by :exact).
+// An event the belief went through since the last reset (replayed by :exact,
+// after a domain change that keeps the belief, and by :undo).
 struct Event {
   bool observe = false;  // a reply observation; else an ordinary action
   ast::T g = nullptr;    // ground action
   support::Num t;
+};
+
+// A formula of :watch: its text as typed and its canonical form.
+struct Watch {
+  std::string text;
+  ast::T f = nullptr;
 };
 
 // The part of a session an input may change; copied before each input and
@@ -50,6 +57,7 @@ struct SessionState {
   std::vector<Source> sources;
   std::shared_ptr<Model> model;
   std::vector<Event> history;
+  std::vector<Watch> watches;
   support::Num now;
   belief::Belief<double> bd = nullptr;
   belief::Belief<support::Rational> br = nullptr;
@@ -81,8 +89,24 @@ class Session {
   // `first_new` on (and every error) are printed. Null on error.
   std::shared_ptr<Model> build(const std::vector<Source>& srcs, size_t first_new, std::vector<std::string>& redefined);
   bool apply_domain_change(std::vector<Source> srcs, size_t first_new, const std::vector<std::string>& what);
+  // Installs model m built with new clauses (`why`: how they change the
+  // model, empty when they do not): the belief is reset, or kept by replaying
+  // its history on m. Prints what happened when the belief had moved.
+  void install_model(std::shared_ptr<Model> m, const std::string& why);
   void reset_belief();
   bool replay(bool exact);
+  // The clock after the events of the history: the last event's time, or 0.
+  support::Num history_time() const;
+  bool undo(support::Loc at);
+  bool watch(const std::string& arg, support::Loc at, uint32_t id);
+  bool unwatch(const std::string& arg, support::Loc at, uint32_t id);
+  // Parses and checks a formula typed after a meta command (at byte `off` of
+  // input `id`); null (diagnostics printed) when it is not a formula.
+  ast::T meta_formula(uint32_t id, size_t off, const std::string& text);
+  // Drops watched formulas the domain no longer makes sense of (saying so).
+  void recheck_watches();
+  // Prints the watched beliefs (after a command that changed the belief).
+  void print_watches();
   bool read_file_source(const std::string& path, Source& out, support::Loc at);
 
   void error(support::Loc loc, const std::string& msg);
