@@ -47,6 +47,9 @@ bool read_query(const domain::Domain& d, const SynTerm& arg, ProjectOptions& out
         out.queries.push_back({q.name, q.expr});
         return true;
       }
+  if (arg.kind == SynKind::Atom && !arg.quoted && arg.name != "true" && arg.name != "false" &&
+      !d.fluent(ast::sym(arg.name), 0))
+    return bad(diags, arg.loc, "query(F): '" + arg.name + "' is neither a query/2 name nor a fluent");
   size_t before = diags.error_count();
   check::check_expression(d, arg, diags);
   ast::T t = domain::lower(arg, diags);
