@@ -526,6 +526,12 @@ struct Ops {
       s.print_diags(diags);  // warnings
     }
     const std::vector<projection::QuerySpec>& qs = po.queries;
+    // A query about beliefs needs the controller's belief at the end of each
+    // run: a closed-loop projection (P itself need not be a GOLOG_rp program).
+    for (auto& q : qs) {
+      std::unordered_set<const domain::ProcDecl*> qseen;
+      if (uses_bel(d, q.expr, qseen)) closed = true;
+    }
     return guarded(s.interactive_, [&]() -> bool {
       try {
         projection::Report r = projection::project_from_belief<W>(*s.st_.model->e, upd(s), cur(s), p, closed,
