@@ -29,7 +29,7 @@ bool take_interrupt() {
 }
 
 const std::vector<std::string>& meta_names() {
-  static const std::vector<std::string> m = {":load", ":reload", ":reset", ":help", ":quit", ":exact", ":seed", ":format"};
+  static const std::vector<std::string> m = {":load", ":reload", ":reset", ":help", ":quit", ":exact", ":seed", ":format", ":undo", ":watch", ":unwatch"};
   return m;
 }
 
