@@ -1,6 +1,7 @@
 # Unit tests (Catch2 v2) and golden tests (whole .pg programs).
 file(GLOB_RECURSE PGOLOG_UNIT_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
-add_executable(unit_tests ${PGOLOG_UNIT_SRC})
+# The REPL's pure display helpers are tested too (the rest of cli/ is tested whole).
+add_executable(unit_tests ${PGOLOG_UNIT_SRC} ${CMAKE_SOURCE_DIR}/interpreter/cli/repl_display.cpp)
 target_link_libraries(unit_tests PRIVATE pgolog_core Catch2::Catch2)
 include(Catch)
 catch_discover_tests(unit_tests TEST_PREFIX "unit:" PROPERTIES LABELS "fast;unit")
