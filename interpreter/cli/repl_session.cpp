@@ -45,7 +45,7 @@ using support::Num;
 using support::Rational;
 using syntax::SynKind;
 using syntax::SynTerm;
-using json = nlohmann::ordered_json;
+
 
 namespace {
 
@@ -232,45 +232,6 @@ struct Ops {
     return true;
   }
 
-  // The watched formulas' beliefs now, in the order they were added.
-  static std::vector<W> watch_values(Session& s) {
-    std::vector<W> out;
-    for (auto& w : s.st_.watches) out.push_back(upd(s).bel(cur(s), w.f));
-    return out;
-  }
-
-  // The watched beliefs: JSON members "bel" (keys as typed) and, under
-  // :exact, "exact"; or text lines "  bel(F) = p".
-  static void watches_json(Session& s, json& j) {
-    if (s.st_.watches.empty()) return;
-    std::vector<W> v = watch_values(s);
-    json b = json::object(), x = json::object();
-    for (size_t i = 0; i < v.size(); ++i) {
-      b[s.st_.watches[i].text] = support::json_round(support::to_double(v[i]));
-      x[s.st_.watches[i].text] = support::exact_text(v[i]);
-    }
-    j["bel"] = b;
-    if (s.exact_) j["exact"] = x;
-  }
-  static void watches_text(Session& s) {
-    std::vector<W> v = watch_values(s);
-    for (size_t i = 0; i < v.size(); ++i)
-      std::cout << "  bel(" << ast::show(s.st_.watches[i].f) << ") = " << weight_text(v[i], s.exact_) << "\n";
-  }
-  // After a command that changed the belief but printed no event: the watched
-  // beliefs as {"t": ..., "bel": {...}} or as text lines.
-  static void print_watches(Session& s) {
-    if (s.st_.watches.empty()) return;
-    if (s.json_) {
-      json j;
-      j["t"] = time_json(s.st_.now);
-      watches_json(s, j);
-      std::cout << j.dump() << "\n";
-    } else {
-      watches_text(s);
-    }
-  }
-
   static void event_out(Session& s, const char* source, T g, size_t n, const std::string& text) {
     if (s.json_) {
       json j;
@@ -278,11 +239,11 @@ struct Ops {
       j["source"] = source;
       j["action"] = ast::show(g);
       j["configurations"] = n;
-      watches_json(s, j);
+      s.add_watches(j);
       std::cout << j.dump() << "\n";
     } else {
       std::cout << text << "\n";
-      watches_text(s);
+      s.print_watch_lines();
     }
   }
 
@@ -737,180 +698,7 @@ bool Session::apply_domain_change(std::vector<Source> srcs, size_t first_new, co
   return true;
 }
 
-void Session::install_model(std::shared_ptr<Model> m, const std::string& why) {
-  bool moved = !st_.history.empty() || st_.now != Num(0);
-  st_.model = m;
-  st_.bd = m->b0d;
-  st_.br = m->b0r;
-  bool kept = why.empty() && replay(exact_);
-  if (!kept) reset_belief();
-  recheck_watches();
-  if (!moved) return;
-  if (kept) {
-    size_t n = exact_ ? st_.br->entries.size() : st_.bd->entries.size();
-    message(fmt::format("belief kept at t={} ({} configuration{}): the model is unchanged", st_.now.to_string(), n,
-                        n == 1 ? "" : "s"));
-  } else {
-    message("belief reset to the initial belief (t=0): " + (why.empty() ? "the history does not replay" : why));
-    print_watches();
-  }
-}
 
-Num Session::history_time() const {
-  Num t(0);
-  for (auto& ev : st_.history) t = ev.t;
-  return t;
-}
-
-bool Session::undo(support::Loc at) {
-  if (st_.history.empty()) {
-    error(at, "nothing to undo: no do, observe or time since the belief was last reset");
-    return false;
-  }
-  Event ev = st_.history.back();
-  st_.history.pop_back();
-  if (!replay(exact_)) {
-    error(at, "cannot replay the belief's history without its last event");
-    return false;
-  }
-  st_.now = history_time();
-  std::string what = ev.observe ? "observe(" + ast::show(ev.g) + ")"
-                     : ev.g->op == Op::TUpdate ? "time(" + ast::show(ev.g->args()[0]) + ")"
-                                               : "do(" + ast::show(ev.g) + ")";
-  size_t n = exact_ ? st_.br->entries.size() : st_.bd->entries.size();
-  if (json_) {
-    json j;
-    j["undone"] = what;
-    j["t"] = time_json(st_.now);
-    j["configurations"] = n;
-    if (exact_)
-      Ops<Rational>::watches_json(*this, j);
-    else
-      Ops<double>::watches_json(*this, j);
-    std::cout << j.dump() << "\n";
-    return true;
-  }
-  std::cout << fmt::format("undid {}: back at t={} ({} configuration{})\n", what, st_.now.to_string(), n,
-                           n == 1 ? "" : "s");
-  if (exact_)
-    Ops<Rational>::watches_text(*this);
-  else
-    Ops<double>::watches_text(*this);
-  return true;
-}
-
-T Session::meta_formula(uint32_t id, size_t off, const std::string& text) {
-  // The formula is parsed in place: a copy of the input with the meta command
-  // blanked out, so that columns in diagnostics are those of the input.
-  const support::SourceFile& sf = support::sources().get(id);
-  std::string blanked = std::string(off, ' ') + text;
-  uint32_t fid = support::sources().add(sf.name, "", blanked);
-  support::Diagnostics diags;
-  SynTerm syn;
-  if (!syntax::parse_term(fid, syn, diags)) {
-    print_diags(diags);
-    return nullptr;
-  }
-  const domain::Domain& d = *st_.model->d;
-  check::check_expression(d, syn, diags);
-  T f = domain::lower(syn, diags);
-  if (diags.has_errors()) {
-    print_diags(diags);
-    return nullptr;
-  }
-  print_diags(diags);
-  if (!check::is_formula(d, f)) {
-    bool unknown = (f->is_atom() || f->is_compound()) && f->op == Op::User && !d.fluent(f->name, f->arity);
-    error(syn.loc, "':watch' needs a formula, but '" + ast::show(f) + "' is " +
-                       (unknown ? "not a declared fluent" : "a value, not a formula"));
-    return nullptr;
-  }
-  return f;
-}
-
-bool Session::watch(const std::string& arg, support::Loc at, uint32_t id) {
-  (void)at;
-  if (arg.empty()) {
-    if (st_.watches.empty()) {
-      message("no watched formulas (':watch F' adds one)");
-      return true;
-    }
-    std::string list;
-    for (auto& w : st_.watches) list += (list.empty() ? "" : ", ") + std::string("bel(") + ast::show(w.f) + ")";
-    message("watching " + list);
-    return true;
-  }
-  const support::SourceFile& sf = support::sources().get(id);
-  size_t off = sf.text.find(arg, sf.text.find(':'));
-  T f = meta_formula(id, off, arg);
-  if (!f) return false;
-  for (auto& w : st_.watches)
-    if (w.f == f) {
-      message("already watching bel(" + ast::show(f) + ")");
-      return true;
-    }
-  st_.watches.push_back(Watch{arg, f});
-  if (json_) {
-    message("watching bel(" + ast::show(f) + ")");
-    print_watches();
-  } else {
-    double v = exact_ ? support::to_double(st_.model->ur->bel(st_.br, f)) : st_.model->ud->bel(st_.bd, f);
-    std::string text = support::fmt_num(v);
-    if (exact_) {
-      std::string ex = support::exact_text(st_.model->ur->bel(st_.br, f));
-      if (ex != text) text += " (" + ex + ")";
-    }
-    message("watching bel(" + ast::show(f) + ") = " + text);
-  }
-  return true;
-}
-
-bool Session::unwatch(const std::string& arg, support::Loc at, uint32_t id) {
-  if (arg.empty()) {
-    size_t n = st_.watches.size();
-    st_.watches.clear();
-    message(fmt::format("unwatched {} formula{}", n, n == 1 ? "" : "s"));
-    return true;
-  }
-  const support::SourceFile& sf = support::sources().get(id);
-  size_t off = sf.text.find(arg, sf.text.find(':'));
-  T f = meta_formula(id, off, arg);
-  if (!f) return false;
-  for (size_t i = 0; i < st_.watches.size(); ++i)
-    if (st_.watches[i].f == f) {
-      st_.watches.erase(st_.watches.begin() + static_cast<std::ptrdiff_t>(i));
-      message("unwatched bel(" + ast::show(f) + ")");
-      return true;
-    }
-  error(at, "bel(" + ast::show(f) + ") is not watched (':watch' lists the watched formulas)");
-  return false;
-}
-
-void Session::recheck_watches() {
-  std::vector<Watch> keep;
-  const domain::Domain& d = *st_.model->d;
-  for (auto& w : st_.watches) {
-    uint32_t fid = support::sources().add("<watch>", "", w.text);
-    support::Diagnostics diags;
-    SynTerm syn;
-    bool ok = syntax::parse_term(fid, syn, diags);
-    if (ok) check::check_expression(d, syn, diags);
-    T f = ok && !diags.has_errors() ? domain::lower(syn, diags) : nullptr;
-    if (f && !diags.has_errors() && check::is_formula(d, f)) {
-      keep.push_back(Watch{w.text, f});
-    } else {
-      message("unwatched bel(" + ast::show(w.f) + "): not a formula of the domain any more");
-    }
-  }
-  st_.watches = keep;
-}
-
-void Session::print_watches() {
-  if (exact_)
-    Ops<Rational>::print_watches(*this);
-  else
-    Ops<double>::print_watches(*this);
-}
 
 bool Session::start(const std::vector<std::string>& files) {
   std::vector<Source> srcs;

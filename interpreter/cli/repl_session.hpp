@@ -5,7 +5,9 @@
 #pragma once
 #include <cstdint>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "belief/belief.hpp"
@@ -15,6 +17,8 @@
 #include "support/weight.hpp"
 
 namespace pg::cli::repl {
+
+using json = nlohmann::ordered_json;
 
 // Everything derived from the session's sources: rebuilt (never patched)
 // whenever the domain changes, because Engine and Updater cache by pointer.
@@ -107,6 +111,13 @@ class Session {
   void recheck_watches();
   // Prints the watched beliefs (after a command that changed the belief).
   void print_watches();
+  // The watched formulas' beliefs now (value, exact text), in the order added.
+  std::vector<std::pair<double, std::string>> watch_values();
+  std::string belief_text(const std::pair<double, std::string>& v) const;
+  // Adds "bel" (and under :exact "exact") with the watched beliefs to an event object.
+  void add_watches(json& j);
+  // The lines "  bel(F) = p" of the watched formulas.
+  void print_watch_lines();
   bool read_file_source(const std::string& path, Source& out, support::Loc at);
 
   void error(support::Loc loc, const std::string& msg);
