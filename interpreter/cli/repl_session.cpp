@@ -535,7 +535,8 @@ struct Ops {
         const auto& truth = b->entries[pick];
         online::RunOptions ro;
         ro.seed = s.seed_;
-        RunPrinter pr(d, s.json_, false);
+        for (auto& w : s.st_.watches) ro.watch.push_back({w.text, w.f});  // as pgolog run --watch
+        RunPrinter pr(d, s.json_, !ro.watch.empty());
         if (s.json_) {
           pr.start(ast::show(p), "<repl>", "sim", s.seed_, truth.s);
         } else {
