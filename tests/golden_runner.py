@@ -10,7 +10,7 @@ and what it must print.
   % CHECK:STDERR: text             the exact lines of stderr, in order
   % CHECK:JSON: path == value      stdout is JSON (or JSON Lines: path starts
                                    with the line number); compare one value;
-                                   numbers within 1e-9; path parts are keys,
+                                   numbers (also in lists) within 1e-9; path parts are keys,
                                    list indices, or [key=value] selectors
   % CHECK:CONTAINS: text           stdout contains this text (for output
                                    that varies, e.g. timings)
@@ -83,6 +83,8 @@ def same(actual, expected):
         return actual == expected
     if isinstance(expected, (int, float)) and isinstance(actual, (int, float)) and not isinstance(actual, bool):
         return abs(actual - expected) <= 1e-9 * max(1.0, abs(expected))
+    if isinstance(expected, list) and isinstance(actual, list):
+        return len(actual) == len(expected) and all(same(a, e) for a, e in zip(actual, expected))
     return actual == expected
 
 

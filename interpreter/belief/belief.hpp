@@ -59,7 +59,7 @@ class Updater {
   std::optional<Belief<W>> observe(Belief<W> b, T reply, const Num& t);
   // The normalised weight of the configurations where f holds.
   W bel(Belief<W> b, T f);
-  Num bel_num(Belief<W> b, T f) { return support::to_num(bel(b, f)); }
+  Num bel_num(Belief<W> b, T f) { return support::num_of_weight(bel(b, f)); }
 
   // Builds an interned belief from raw (unnormalised, unmerged) entries; nullptr if empty.
   Belief<W> make(std::vector<Entry<W>> entries);

@@ -5,6 +5,7 @@
 
 #include "ast/printer.hpp"
 #include "cli/common.hpp"
+#include "cli/json_number.hpp"
 #include "cli/report_output.hpp"
 #include "projection/initial.hpp"
 #include "projection/report.hpp"
@@ -47,10 +48,12 @@ int cmd_project(const std::vector<std::string>& args) {
   std::string format = vm["format"].as<std::string>();
   if (format != "text" && format != "json") return usage_error("project", "--format must be text or json");
   bool exact = vm.count("exact") > 0;
+  support::set_exact_arithmetic(exact);
   projection::Limits lim;
   if (vm.count("horizon")) {
-    auto h = support::Num::parse(vm["horizon"].as<std::string>());
-    if (!h) return usage_error("project", "--horizon needs a non-negative number, got '" + vm["horizon"].as<std::string>() + "'");
+    std::string why;
+    auto h = support::Num::parse(vm["horizon"].as<std::string>(), &why);
+    if (!h) return usage_error("project", "--horizon needs a non-negative number: " + quote_number(vm["horizon"].as<std::string>()) + " " + why);
     lim.horizon = *h;
   }
   if (vm.count("max-steps")) lim.max_steps = vm["max-steps"].as<uint64_t>();
@@ -170,14 +173,13 @@ int cmd_project(const std::vector<std::string>& args) {
       if (!err.empty()) throw semantics::RuntimeError{eloc, err};
     }
     auto time_json = [](const support::Num& t) -> nlohmann::ordered_json {
-      if (t.exact() && t.is_integer()) return t.num();
-      return support::json_round(t.to_double());
+      return json_number(t);
     };
     if (format == "json") {
       nlohmann::ordered_json arr = nlohmann::ordered_json::array();
       for (auto& t : traces) {
         nlohmann::ordered_json x;
-        x["probability"] = support::json_round(t.p);
+        x["probability"] = json_number(t.p);
         if (exact) x["exact"] = t.exact;
         x["status"] = t.status;
         x["initial"] = t.start_index + 1;

@@ -141,15 +141,19 @@ int cmd_run(const std::vector<std::string>& args) {
   if (clock != "events") return usage_error("run", "--clock must be events (or use --tick DT / --realtime)");
   if (vm.count("tick") && vm.count("realtime")) return usage_error("run", "--tick and --realtime exclude each other");
   if (vm.count("tick")) {
-    auto dt = support::Num::parse(vm["tick"].as<std::string>());
-    if (!dt || dt->sign() <= 0) return usage_error("run", "--tick needs a positive number of seconds");
+    std::string why;
+    auto dt = support::Num::parse(vm["tick"].as<std::string>(), &why);
+    if (!dt || dt->sign() <= 0)
+      return usage_error("run", "--tick needs a positive number of seconds" +
+                                        (dt ? std::string() : ": " + quote_number(vm["tick"].as<std::string>()) + " " + why));
     ro.clock = online::Clock::Tick;
     ro.tick = *dt;
   }
   if (vm.count("realtime")) ro.clock = online::Clock::Realtime;
   if (vm.count("horizon")) {
-    auto h = support::Num::parse(vm["horizon"].as<std::string>());
-    if (!h) return usage_error("run", "--horizon needs a non-negative number");
+    std::string why;
+    auto h = support::Num::parse(vm["horizon"].as<std::string>(), &why);
+    if (!h) return usage_error("run", "--horizon needs a non-negative number: " + quote_number(vm["horizon"].as<std::string>()) + " " + why);
     ro.horizon = *h;
   }
   if (vm.count("max-steps")) ro.max_steps = vm["max-steps"].as<uint64_t>();
@@ -164,6 +168,7 @@ int cmd_run(const std::vector<std::string>& args) {
   std::string file = vm["file"].as<std::string>();
   std::string main = vm["main"].as<std::string>();
 
+  support::set_exact_arithmetic(vm.count("exact") > 0);
   domain::Domain d;
   support::Diagnostics diags;
   if (!load_and_check(file, main, check::CheckOptions::Rp::On, d, diags)) return kFail;

@@ -22,6 +22,10 @@ int usage_error(const std::string& cmd, const std::string& msg) {
   return kUsage;
 }
 
+std::string quote_number(const std::string& text) {
+  return "'" + (text.size() > 40 ? text.substr(0, 40) + "..." : text) + "'";
+}
+
 bool load_domain(const std::vector<std::string>& files, domain::Domain& d, support::Diagnostics& diags) {
   domain::load_stdlib(d, diags);
   domain::LoadOptions opt;

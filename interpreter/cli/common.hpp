@@ -21,6 +21,9 @@ bool colour_stderr();
 void print_diags(support::Diagnostics& diags);
 // Prints "pgolog CMD: error: MSG" and the help hint; returns kUsage.
 int usage_error(const std::string& cmd, const std::string& msg);
+// A number given on the command line, quoted for a message ('1e400'; a long
+// one cut after 40 characters).
+std::string quote_number(const std::string& text);
 
 // Loads the stdlib and the files, finishes the domain. Prints diagnostics.
 bool load_domain(const std::vector<std::string>& files, domain::Domain& d, support::Diagnostics& diags);

@@ -21,6 +21,7 @@
 
 #include "ast/printer.hpp"
 #include "check/checker.hpp"
+#include "cli/json_number.hpp"
 #include "cli/report_output.hpp"
 #include "cli/run_output.hpp"
 #include "grammar/parser.hpp"
@@ -116,8 +117,7 @@ bool uses_bel(const domain::Domain& d, T t, std::unordered_set<const domain::Pro
 
 json value_json(T t) {
   if (t->is_num()) {
-    if (t->num.exact() && t->num.is_integer()) return t->num.num();
-    return support::json_round(t->num.to_double());
+    return json_number(t->num);
   }
   if (t->op == Op::True) return true;
   if (t->op == Op::False) return false;
@@ -127,8 +127,7 @@ json value_json(T t) {
 }
 
 json time_json(const Num& t) {
-  if (t.exact() && t.is_integer()) return t.num();
-  return support::json_round(t.to_double());
+  return json_number(t);
 }
 
 // `t` with the kernel's waiting loop (the body of kernelProc) shown as kernelProc.
@@ -289,7 +288,7 @@ struct Ops {
     if (s.json_) {
       json j;
       j["bel"] = ast::show(f);
-      j["value"] = support::json_round(support::to_double(v));
+      j["value"] = json_number(support::to_double(v));
       if (s.exact_) j["exact"] = support::exact_text(v);
       std::cout << j.dump() << "\n";
     } else {
@@ -423,7 +422,7 @@ struct Ops {
       json arr = json::array();
       for (size_t i = 0; i < es.size(); ++i) {
         json x;
-        x["weight"] = support::json_round(support::to_double(es[i]->w));
+        x["weight"] = json_number(support::to_double(es[i]->w));
         if (s.exact_) x["exact"] = support::exact_text(es[i]->w);
         json f = json::object();
         for (auto& [name, vs] : vals) f[name] = value_json(vs[i]);
@@ -811,6 +810,7 @@ bool Session::meta(const std::string& line, uint32_t id) {
       error(arg_loc, "':exact' takes 'on', 'off' or nothing (toggle)");
       return false;
     }
+    support::set_exact_arithmetic(want);
     if (want != exact_ && !replay(want)) {
       error(cmd_loc, "cannot replay the belief's history in the other arithmetic");
       return false;
@@ -982,6 +982,7 @@ bool Session::handle(const std::string& text) {
   bool saved_exact = exact_;
   bool ok = false;
   std::string t = trim(text);
+  support::set_exact_arithmetic(exact_);
   try {
     ok = (!t.empty() && t[0] == ':') ? meta(t, id) : clauses(id);
   } catch (const semantics::RuntimeError& e) {
@@ -995,6 +996,7 @@ bool Session::handle(const std::string& text) {
     st_ = saved;
     exact_ = saved_exact;
   }
+  support::set_exact_arithmetic(exact_);
   return ok;
 }
 

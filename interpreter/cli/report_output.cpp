@@ -5,6 +5,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "cli/json_number.hpp"
 #include "support/format.hpp"
 
 namespace pg::cli {
@@ -36,9 +37,9 @@ nlohmann::ordered_json stats_json(const projection::Stats& s, bool full) {
 void print_json(const Report& r, bool exact, bool full_stats, const nlohmann::ordered_json* traces) {
   nlohmann::ordered_json j;
   j["program"] = r.program;
-  j["final"] = support::json_round(r.final);
-  j["blocked"] = support::json_round(r.blocked);
-  j["cut"] = support::json_round(r.cut);
+  j["final"] = json_number(r.final);
+  j["blocked"] = json_number(r.blocked);
+  j["cut"] = json_number(r.cut);
   if (exact) {
     j["final_exact"] = r.final_exact;
     j["blocked_exact"] = r.blocked_exact;
@@ -53,12 +54,12 @@ void print_json(const Report& r, bool exact, bool full_stats, const nlohmann::or
     x["formula"] = q.formula;
     x["kind"] = q.probability ? "probability" : "expectation";
     if (q.value)
-      x["value"] = support::json_round(*q.value);
+      x["value"] = json_number(*q.value);
     else
       x["value"] = nullptr;
     if (exact) x["exact"] = q.value ? nlohmann::ordered_json(q.exact) : nlohmann::ordered_json(nullptr);
     if (q.interval)
-      x["interval"] = {support::json_round(q.interval->first), support::json_round(q.interval->second)};
+      x["interval"] = {json_number(q.interval->first), json_number(q.interval->second)};
     qs.push_back(x);
   }
   j["queries"] = qs;

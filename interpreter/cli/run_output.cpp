@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ast/printer.hpp"
+#include "cli/json_number.hpp"
 #include "support/format.hpp"
 
 namespace pg::cli {
@@ -13,8 +14,7 @@ namespace {
 
 nlohmann::ordered_json value_json(ast::T t) {
   if (t->is_num()) {
-    if (t->num.exact() && t->num.is_integer()) return t->num.num();
-    return support::json_round(t->num.to_double());
+    return json_number(t->num);
   }
   if (t->op == ast::Op::True) return true;
   if (t->op == ast::Op::False) return false;
@@ -35,10 +35,7 @@ std::string truth_text(const domain::Domain& d, semantics::State s) {
   return out;
 }
 
-nlohmann::ordered_json time_json(const support::Num& t) {
-  if (t.exact() && t.is_integer()) return t.num();
-  return support::json_round(t.to_double());
-}
+nlohmann::ordered_json time_json(const support::Num& t) { return json_number(t); }
 
 }  // namespace
 
@@ -77,7 +74,7 @@ void RunPrinter::event(const online::Event& ev) {
       j["action"] = ast::show(ev.action);
       if (watch_) {
         nlohmann::ordered_json b = nlohmann::ordered_json::object();
-        for (auto& [k, v] : ev.bel) b[k] = support::json_round(v);
+        for (auto& [k, v] : ev.bel) b[k] = json_number(v);
         j["bel"] = b;
       }
     }

@@ -94,6 +94,17 @@ bool Domain::observable(T key) const {
 
 namespace {
 
+// The value of a number literal; a located error (and 0) when it is malformed
+// or out of range.
+Num lower_number(const SynTerm& s, support::Diagnostics& diags) {
+  std::string why;
+  auto n = Num::parse(s.name, &why);
+  if (n) return *n;
+  std::string shown = s.name.size() > 40 ? s.name.substr(0, 40) + "..." : s.name;
+  diags.error(s.loc, "number '" + shown + "' " + why);
+  return Num(0);
+}
+
 T lower_rec(const SynTerm& s, support::Diagnostics& diags) {
   T r = nullptr;
   switch (s.kind) {
@@ -104,12 +115,7 @@ T lower_rec(const SynTerm& s, support::Diagnostics& diags) {
       r = ast::var(ast::sym(s.name));
       break;
     case SynKind::Number: {
-      auto n = Num::parse(s.name);
-      if (!n) {
-        diags.error(s.loc, "malformed number '" + s.name + "'");
-        n = Num(0);
-      }
-      r = ast::number(*n);
+      r = ast::number(lower_number(s, diags));
       break;
     }
     case SynKind::String:
@@ -117,8 +123,7 @@ T lower_rec(const SynTerm& s, support::Diagnostics& diags) {
       break;
     case SynKind::Compound: {
       if (s.name == "-" && s.args.size() == 1 && s.args[0].kind == SynKind::Number) {
-        auto n = Num::parse(s.args[0].name);
-        r = ast::number(n ? -*n : Num(0));
+        r = ast::number(-lower_number(s.args[0], diags));
         break;
       }
       std::vector<T> args;

@@ -366,7 +366,7 @@ T json_value_term(const nlohmann::json& v) {
 
 nlohmann::json term_json(T t) {
   if (t->is_num()) {
-    if (t->num.is_integer() && t->num.exact()) return t->num.num();
+    if (auto i = t->num.as_int64()) return *i;
     return t->num.to_double();
   }
   if (t->is_atom()) {

@@ -143,7 +143,7 @@ Report project_from_belief(semantics::Engine& e, belief::Updater<W>& u, belief::
                            const Limits& lim, const std::vector<QuerySpec>& qs, bool exact) {
   std::vector<Start> starts;
   for (auto& en : b->entries)
-    starts.push_back(Start{support::to_num(en.w), Config{ast::compound(ast::names().withpol, {en.ll, prog}), en.s, closed ? b : nullptr, 0}});
+    starts.push_back(Start{support::num_of_weight(en.w), Config{ast::compound(ast::names().withpol, {en.ll, prog}), en.s, closed ? b : nullptr, 0}});
   std::vector<std::unique_ptr<belief::View<W>>> views;
   auto bel = [&](const void* aux) -> const semantics::BeliefView* {
     if (!aux) return nullptr;

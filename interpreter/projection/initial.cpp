@@ -19,7 +19,7 @@ std::vector<std::pair<Num, State>> initial_situations(semantics::Engine& e) {
     std::unordered_map<State, size_t> index;
     for (auto& f : o.finals) {
       State s0 = semantics::with_start(f.s, Num(0));
-      Num wn = support::to_num(support::Rational(f.w / o.final));
+      Num wn = support::num_of_weight(support::Rational(f.w / o.final));
       auto [it, fresh] = index.emplace(s0, next.size());
       if (fresh)
         next.push_back({wn, s0});

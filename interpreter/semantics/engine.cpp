@@ -39,7 +39,7 @@ bool numeric_expr(T t) {
 
 bool values_equal(T a, T b) {
   if (a == b) return true;
-  if (a->is_num() && b->is_num()) return a->num == b->num;
+  if (a->is_num() && b->is_num()) return support::compare_values(a->num, b->num) == 0;
   return false;
 }
 }  // namespace
@@ -207,7 +207,7 @@ bool Engine::holds_at(T f, State s, const Num* start) {
       Num x, y;
       bool eq = numeric_expr(f->arg(0)) && numeric_expr(f->arg(1)) && eval_num(f->arg(0), s, start, x) &&
                         eval_num(f->arg(1), s, start, y)
-                    ? x == y
+                    ? support::compare_values(x, y) == 0
                     : values_equal(value_at(f->arg(0), s, start), value_at(f->arg(1), s, start));
       return f->op == Op::Eq ? eq : !eq;
     }
@@ -219,7 +219,7 @@ bool Engine::holds_at(T f, State s, const Num* start) {
       if (eval_num(f->arg(0), s, start, x) && eval_num(f->arg(1), s, start, y)) {
         if (x.is_nan() || y.is_nan())
           fail(f, "cannot compare an undefined number (NaN) in '" + show(f) + "'");
-        int c = x.compare(y);
+        int c = support::compare_values(x, y);
         if (f->op == Op::Lt) return c < 0;
         if (f->op == Op::Le) return c <= 0;
         if (f->op == Op::Gt) return c > 0;
@@ -228,7 +228,7 @@ bool Engine::holds_at(T f, State s, const Num* start) {
       T a = value_at(f->arg(0), s, start), b = value_at(f->arg(1), s, start);
       if (!a->is_num() || !b->is_num())
         fail(f, "cannot compare non-numbers in '" + show(f) + "' ('" + show(a) + "', '" + show(b) + "')");
-      int c = a->num.compare(b->num);
+      int c = support::compare_values(a->num, b->num);
       if (f->op == Op::Lt) return c < 0;
       if (f->op == Op::Le) return c <= 0;
       if (f->op == Op::Gt) return c > 0;
@@ -278,7 +278,7 @@ bool Engine::holds_at(T f, State s, const Num* start) {
       Num p = belief_->bel(f->arg(0));
       T v = value_at(f->arg(1), s, start);
       if (!v->is_num()) fail(f, "btest(F, P) needs a number P, got '" + show(v) + "'");
-      return p == v->num;
+      return support::compare_values(p, v->num) == 0;
     }
     default:
       break;

@@ -13,11 +13,4 @@ std::string fmt_num(double v) {
   return buf;
 }
 
-double json_round(double v) {
-  if (!std::isfinite(v)) return v;
-  if (std::fabs(v) >= 1e9) return v;
-  double r = std::round(v * 1e10) / 1e10;
-  return r == 0 ? 0.0 : r;  // no -0
-}
-
 }  // namespace pg::support

@@ -6,7 +6,5 @@ namespace pg::support {
 
 // Text output: 6 significant digits, no trailing zeros ("0.03", "0.958904", "20").
 std::string fmt_num(double v);
-// JSON output: the value rounded to 10 decimal places, so 0.3*0.1 prints 0.03.
-double json_round(double v);
 
 }  // namespace pg::support

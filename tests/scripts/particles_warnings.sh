@@ -2,8 +2,9 @@
 # PENDING (bug, minor): the particle degeneracy warning.
 # 1. savePaint --particles 1000 --seed 4 --truth fl=true: replies ok (t=10)
 #    then notok (t=20). The belief never has more than 3 configurations, so
-#    it is never resampled and is exact (Bel(fl) after the ok is 3/73 to
-#    1e-9); nothing degenerates. Expected: no "particle filter degenerating"
+#    it is never resampled and is exact (Bel(fl) after the ok is 3/73 =
+#    0.041095890410958..., which JSON prints to all its digits); nothing
+#    degenerates. Expected: no "particle filter degenerating"
 #    warning. Actual: "reply(inspect,notok) was predicted by a fraction
 #    0.037 of the particles (about 36 of 1000); consider more --particles"
 #    (the count multiplies by N, not by the configurations present:
@@ -26,7 +27,7 @@ shutil.copy("tests/data/look200.pg", f"{d}/look.pg")  # 200 places, yes in p1..p
 PY
 passed=0 failed=0
 out=$("$PGOLOG" run programs/shipreject.pg --main savePaint --particles 1000 --seed 4 --truth fl=true --watch fl --format json 2>"$TMP/err")
-if printf '%s' "$out" | grep -q 'reply(inspect,ok)","bel":{"fl":0.0410958904}' && ! grep -q 'degenerating' "$TMP/err"; then
+if printf '%s' "$out" | grep -q 'reply(inspect,ok)","bel":{"fl":0.041095890410958' && ! grep -q 'degenerating' "$TMP/err"; then
   passed=$((passed + 1)); echo "ok: exact (never resampled) belief: no degeneracy warning"
 else
   failed=$((failed + 1)); echo "FAIL: belief never resampled, yet: $(cat "$TMP/err")"

@@ -379,7 +379,7 @@ TEST_CASE("projection: collecting terms between time points changes no number", 
   std::map<int64_t, Rational> by_h;
   for (auto& f : o.finals) {
     CHECK(f.s->start == Num(20));
-    by_h[w.eng().number_value(term("h"), f.s).num()] += f.w;
+    by_h[w.eng().number_value(term("h"), f.s).as_int64().value()] += f.w;
   }
   CHECK(by_h.size() == 21);
   CHECK(by_h[10] == Rational(184756, 1048576));
@@ -394,7 +394,7 @@ TEST_CASE("projection: collecting terms between time points changes no number", 
   CHECK(o2.stats.configurations == o.stats.configurations);
   CHECK(o2.stats.transitions == o.stats.transitions);
   std::map<int64_t, Rational> by_h2;
-  for (auto& f : o2.finals) by_h2[w.eng().number_value(term("h"), f.s).num()] += f.w;
+  for (auto& f : o2.finals) by_h2[w.eng().number_value(term("h"), f.s).as_int64().value()] += f.w;
   CHECK(by_h2 == by_h);
   // The engine still works on terms made before and after the collections.
   auto o3 = projection::project_exact<Rational>(st, starts_for(w, term("walk(3)")), every);

@@ -110,10 +110,11 @@ TEST_CASE("num: overflow falls back to an inexact value", "[support][num]") {
   Num half_d = Num::inexact(0.5);
   CHECK(half_d == Num::ratio(1, 2));
   CHECK_FALSE(half_d.identical(Num::ratio(1, 2)));
-  // Literals whose digits overflow parse as inexact doubles.
+  // Literals are exact however many digits they have (in every mode).
   auto huge = Num::parse("123456789012345678901234567890123456789");
   REQUIRE(huge);
-  CHECK_FALSE(huge->exact());
+  CHECK(huge->exact());
+  CHECK(huge->fraction() == "123456789012345678901234567890123456789");
   CHECK(huge->to_double() == Approx(1.2345678901234568e38));
 }
 
@@ -154,24 +155,6 @@ TEST_CASE("format: fmt_num prints 6 significant digits without trailing zeros", 
   CHECK(pg::support::fmt_num(1) == "1");
   CHECK(pg::support::fmt_num(0.95) == "0.95");
   CHECK(pg::support::fmt_num(-2.5) == "-2.5");
-}
-
-TEST_CASE("format: json_round rounds to 10 decimals", "[support][format]") {
-  // 0.3*0.1 (the paper's 0.03) rounds to the double 0.03.
-  CHECK(pg::support::json_round(0.3 * 0.1) == 0.03);
-  // 0.1+0.2 = 0.30000000000000004 and 0.7*0.1 = 0.06999999999999999 in binary;
-  // rounded to 10 decimals they are the doubles 0.3 and 0.07.
-  CHECK(0.1 + 0.2 != 0.3);
-  CHECK(pg::support::json_round(0.1 + 0.2) == 0.3);
-  CHECK(0.7 * 0.1 != 0.07);
-  CHECK(pg::support::json_round(0.7 * 0.1) == 0.07);
-  CHECK(pg::support::json_round(70.0 / 73.0) == 0.9589041096);
-  CHECK(pg::support::json_round(1.0) == 1.0);
-  CHECK(pg::support::json_round(20.0) == 20.0);
-  // No negative zero.
-  double z = pg::support::json_round(-1e-12);
-  CHECK(z == 0.0);
-  CHECK_FALSE(std::signbit(z));
 }
 
 // ------------------------------------------------------------------ weight
