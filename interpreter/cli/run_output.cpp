@@ -61,6 +61,9 @@ void RunPrinter::event(const online::Event& ev) {
   if (json_) {
     nlohmann::ordered_json j;
     j["t"] = time_json(ev.t);
+    // Under --exact every number also as its fraction: a time that is not an integer, and the beliefs.
+    const bool exact = support::exact_arithmetic();
+    if (exact && !ev.t.is_integer()) j["t_exact"] = ev.t.fraction();
     if (ev.source == "end") {
       j["event"] = "end";
       j["status"] = ev.status;
@@ -76,6 +79,11 @@ void RunPrinter::event(const online::Event& ev) {
         nlohmann::ordered_json b = nlohmann::ordered_json::object();
         for (auto& [k, v] : ev.bel) b[k] = json_number(v);
         j["bel"] = b;
+        if (exact) {
+          nlohmann::ordered_json x = nlohmann::ordered_json::object();
+          for (auto& [k, v] : ev.bel_exact) x[k] = v;
+          j["bel_exact"] = x;
+        }
       }
     }
     out_ << j.dump() << "\n";
