@@ -218,6 +218,28 @@ def main():
     if len(per) == 2:
         rows.append(["", "", "", "", "", "", "", f"per-event cost ratio (long/short) {per[1] / per[0]:.2f}", "", "", ""])
 
+    # 6. the cost of exactness: the same run in double and --exact. After k
+    # OKs Bel(neg(fl)) = 0.7/(0.7+0.3*0.1^k), so the exact weights grow by a
+    # digit per inspection (1,000 digits at the end).
+    n = 300 if a.quick else 1000
+    path = os.path.join(HERE, f".inspect_exact_{n}.pg")
+    open(path, "w").write(base.replace("inspections < 1000", f"inspections < {n}"))
+    times = {}
+    for mode, extra in (("double", []), ("exact", ["--exact"])):
+        out, dt, e = run(exe, ["run", path, "--main", "longInspect", "--seed", "1", "--truth", "fl=false",
+                               "--watch", "neg(fl)", "--format", "json"] + extra)
+        if e:
+            row(f"belief update (run, {mode})", f"{n} inspections", note=e)
+            continue
+        events = len(out.splitlines()) - 2
+        times[mode] = dt
+        row(f"belief update (run, {mode})", f"{n} inspections", dt, events / dt,
+            note=f"{events} events, {1e6 * dt / events:.1f} us/event")
+    os.remove(path)
+    if len(times) == 2:
+        rows.append(["", "", "", "", "", "", "", f"exact/double time {times['exact'] / times['double']:.1f}x", "", "",
+                     ""])
+
     head = ["benchmark", "size", "exact", "transitions/s", "naive", "ratio", "sampling", "error / check", "1 thread",
             "2 threads", "notes"]
     widths = [max(len(str(r[i])) for r in rows + [head]) for i in range(len(head))]
