@@ -143,9 +143,15 @@ struct Store {
         free_args[n->arity].push_back(const_cast<T*>(n->args_));
         PG_POISON(n->args_, n->arity * sizeof(T));
       }
+      n->num = Num();  // releases an unbounded number
       free_nodes.push_back(n);
       PG_POISON(n, sizeof(Node));
     });
+  }
+
+  // The deque destroys every node, freed ones too (Num has a destructor).
+  ~Store() {
+    for (Node* n : free_nodes) PG_UNPOISON(n, sizeof(Node));
   }
 };
 

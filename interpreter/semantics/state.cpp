@@ -45,6 +45,7 @@ struct Store {
   size_t sweep(uint64_t from) {
     return support::sweep_young(set, young, from, [&](StateNode* n) {
       n->kv.clear();
+      n->start = Num();  // releases an unbounded number
       free.push_back(n);
     });
   }
