@@ -29,7 +29,7 @@ int cmd_project(const std::vector<std::string>& args) {
       ("query", po::value<std::vector<std::string>>(), "a query/2 name, a formula (probability) or a numeric expression (expected value); repeatable; default: every query/2 clause")
       ("horizon", po::value<std::string>(), "cut runs whose clock would pass T")
       ("max-steps", po::value<uint64_t>(), "cut runs longer than N transitions")
-      ("exact", "exact rational arithmetic; probabilities also printed as fractions")
+      ("exact", "exact rational arithmetic of unbounded size (numbers and probabilities); fractions printed too")
       ("samples", po::value<uint64_t>(), "Monte Carlo projection with N sampled runs (95% intervals; not with --exact)")
       ("seed", po::value<uint64_t>(), "random seed for --samples (default: from the clock; always printed)")
       ("threads", po::value<unsigned>()->default_value(1), "worker threads, 1 to 256: for --samples, or for exact projection one initial situation per task (same result for any K)")

@@ -124,7 +124,7 @@ int cmd_run(const std::vector<std::string>& args) {
       ("max-steps", po::value<uint64_t>(), "end the run with status cut after N transitions")
       ("watch", po::value<std::vector<std::string>>(), "print bel(FORMULA) after every event; repeatable")
       ("particles", po::value<size_t>(), "keep the belief state as at most N weighted particles (resampled) instead of exactly")
-      ("exact", "exact rational belief weights (fractions in the trace)")
+      ("exact", "exact rational arithmetic of unbounded size: belief weights and numbers (fractions in the trace, bel_exact in JSON)")
       ("format", po::value<std::string>()->default_value("text"), "output format: text (a human trace) or json (JSON Lines)")
       ("file", po::value<std::string>(), "input file");
   po::positional_options_description pos;
