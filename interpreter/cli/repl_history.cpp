@@ -8,6 +8,7 @@
 
 #include "ast/printer.hpp"
 #include "check/checker.hpp"
+#include "cli/json_number.hpp"
 #include "cli/repl_session.hpp"
 #include "grammar/parser.hpp"
 #include "support/format.hpp"
@@ -22,10 +23,7 @@ using syntax::SynTerm;
 
 namespace {
 
-json time_json(const Num& t) {
-  if (t.exact() && t.is_integer()) return t.num();
-  return support::json_round(t.to_double());
-}
+json time_json(const Num& t) { return json_number(t); }
 
 }  // namespace
 
@@ -210,11 +208,11 @@ void Session::add_watches(json& j) {
   auto v = watch_values();
   json b = json::object(), x = json::object();
   for (size_t i = 0; i < v.size(); ++i) {
-    b[st_.watches[i].text] = support::json_round(v[i].first);
+    b[st_.watches[i].text] = json_number(v[i].first);
     x[st_.watches[i].text] = v[i].second;
   }
   j["bel"] = b;
-  if (exact_) j["exact"] = x;
+  if (exact_) j["bel_exact"] = x;  // as pgolog run --exact has it
 }
 
 void Session::print_watch_lines() {
