@@ -192,7 +192,7 @@ TEST_CASE("projection: the horizon cuts mass", "[projection]") {
   REQUIRE(w.ok());
   PlainStepper st(w.eng());
   Limits lim;
-  lim.horizon = Num(5);
+  lim.horizon.emplace(5);
   // late = prob(0.5, waitTime(10), nil): the waiting half would jump to 10 > 5: cut.
   auto o = projection::project_exact<Rational>(st, starts_for(w, term("late")), lim);
   REQUIRE_FALSE(o.error);
