@@ -151,6 +151,20 @@ struct Checker {
     for (auto& a : t.args) value(a, sc);  // a constructor term
   }
 
+  // A query: given(Q, G) (G a formula), dist(E), a formula or a value.
+  void query(const SynTerm& e) {
+    if (is_op(e, "given", 2)) {
+      query(e.args[0]);
+      formula(e.args[1], {});
+    } else if (is_op(e, "dist", 1)) {
+      query(e.args[0]);
+    } else if (is_formula_syn(e) || (fluent_of(e) && (fluent_of(e)->type == FluentType::Bool))) {
+      formula(e, {});
+    } else {
+      value(e, {});
+    }
+  }
+
   bool is_formula_syn(const SynTerm& t) {
     if (t.kind == SynKind::Atom) return t.name == "true" || t.name == "false";
     if (t.kind != SynKind::Compound) return false;
@@ -568,11 +582,7 @@ struct Checker {
     } else if (n == "process" && ar == 2) {
       program(c.args[1], {});
     } else if (n == "query" && ar == 2) {
-      const SynTerm& e = c.args[1];
-      if (is_formula_syn(e) || (fluent_of(e) && (fluent_of(e)->type == FluentType::Bool)))
-        formula(e, {});
-      else
-        value(e, {});
+      query(c.args[1]);
     } else if (n == "observable" && ar == 1) {
       const SynTerm& f = c.args[0];
       if ((f.kind == SynKind::Atom || f.kind == SynKind::Compound) && !fluent_of(f) && !fluent_other_arity(f.name, 999))
@@ -700,6 +710,11 @@ void check_expression(const Domain& d, const SynTerm& t, support::Diagnostics& d
     c.formula(t, {});
   else
     c.value(t, {});
+}
+
+void check_query(const Domain& d, const SynTerm& t, support::Diagnostics& diags) {
+  Checker c{d, diags, false, "", {}};
+  c.query(t);
 }
 
 void check_program_term(const Domain& d, const SynTerm& t, bool rp, support::Diagnostics& diags) {

@@ -22,6 +22,9 @@ void check_domain(const domain::Domain& d, support::Diagnostics& diags, const Ch
 
 // Checks one formula / numeric expression given outside the files (--query, --watch).
 void check_expression(const domain::Domain& d, const syntax::SynTerm& t, support::Diagnostics& diags);
+// Checks a projection query given outside the files (--query): an expression,
+// or dist(E) / given(Q, G) (LANGUAGE.md §4).
+void check_query(const domain::Domain& d, const syntax::SynTerm& t, support::Diagnostics& diags);
 
 // Checks a program given outside the files (REPL project(P) / run(P)); rp = GOLOG_rp restrictions.
 void check_program_term(const domain::Domain& d, const syntax::SynTerm& t, bool rp, support::Diagnostics& diags);

@@ -1,38 +1,118 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
-#include <nlohmann/json.hpp>
+#include <memory>
 
-#include "ast/printer.hpp"
 #include "cli/common.hpp"
-#include "cli/report_output.hpp"
-#include "projection/initial.hpp"
-#include "projection/report.hpp"
-#include "projection/closed_loop.hpp"
+#include "cli/project_one.hpp"
+#include "cli/project_output.hpp"
+#include "grammar/parser.hpp"
 #include "projection/sampling.hpp"
-#include "support/format.hpp"
 
 namespace pg::cli {
 
 using projection::QuerySpec;
-using projection::Report;
 
 namespace {
+
+bool is_name(const std::string& s) {
+  if (s.empty() || !(s[0] >= 'a' && s[0] <= 'z')) return false;
+  for (char c : s)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) return false;
+  return true;
+}
+
+// Parses a value given on the command line (for --set or --sweep) into syntax.
+bool parse_value(const std::string& what, const std::string& text, syntax::SynTerm& out, support::Diagnostics& diags) {
+  uint32_t id = support::sources().add("<" + what + ">", "", text);
+  return syntax::parse_term(id, out, diags);
+}
+
+// A number as syntax: a literal, or unary minus of one.
+syntax::SynTerm number_syntax(const support::Num& n, support::Loc loc) {
+  syntax::SynTerm lit;
+  lit.kind = syntax::SynKind::Number;
+  lit.name = (n.sign() < 0 ? -n : n).to_string();
+  lit.loc = loc;
+  if (n.sign() >= 0) return lit;
+  syntax::SynTerm neg;
+  neg.kind = syntax::SynKind::Compound;
+  neg.name = "-";
+  neg.args.push_back(lit);
+  neg.loc = loc;
+  return neg;
+}
+
+std::optional<support::Num> signed_number(std::string s) {
+  bool neg = !s.empty() && s[0] == '-';
+  if (neg) s = s.substr(1);
+  auto n = support::Num::parse(s);
+  if (n && neg) n = -*n;
+  return n;
+}
+
+struct Sweep {
+  std::string name;
+  std::vector<std::pair<std::string, syntax::SynTerm>> values;  // (text, syntax)
+};
+
+// --sweep Name=LO:HI:STEP or Name=V1,V2,...; returns an exit code or -1.
+int parse_sweep(const std::string& arg, Sweep& sw, support::Diagnostics& diags) {
+  auto eq = arg.find('=');
+  if (eq == std::string::npos || !is_name(arg.substr(0, eq)))
+    return usage_error("project", "--sweep needs Name=LO:HI:STEP or Name=V1,V2,..., got '" + arg + "'");
+  sw.name = arg.substr(0, eq);
+  std::string rest = arg.substr(eq + 1);
+  if (rest.find(':') != std::string::npos) {
+    std::vector<std::string> parts;
+    size_t b = 0;
+    for (size_t i = 0; i <= rest.size(); ++i)
+      if (i == rest.size() || rest[i] == ':') parts.push_back(rest.substr(b, i - b)), b = i + 1;
+    std::optional<support::Num> lo, hi, step;
+    if (parts.size() == 3) lo = signed_number(parts[0]), hi = signed_number(parts[1]), step = signed_number(parts[2]);
+    if (!lo || !hi || !step)
+      return usage_error("project", "--sweep " + sw.name + "=LO:HI:STEP needs three numbers, got '" + rest + "'");
+    if (step->sign() <= 0) return usage_error("project", "--sweep: STEP must be positive, got '" + parts[2] + "'");
+    if (*hi < *lo) return usage_error("project", "--sweep: HI must not be below LO in '" + rest + "'");
+    uint32_t id = support::sources().add("<sweep>", "", rest);
+    support::Loc loc{id, 1, 1, static_cast<uint32_t>(rest.size())};
+    for (support::Num v = *lo; v <= *hi; v = v + *step) {
+      if (sw.values.size() == 10000) return usage_error("project", "--sweep: more than 10000 values in '" + rest + "'");
+      sw.values.push_back({v.to_string(), number_syntax(v, loc)});
+    }
+    return -1;
+  }
+  size_t b = 0;
+  for (size_t i = 0; i <= rest.size(); ++i) {
+    if (i < rest.size() && rest[i] != ',') continue;
+    std::string v = rest.substr(b, i - b);
+    b = i + 1;
+    while (!v.empty() && v.front() == ' ') v.erase(v.begin());
+    while (!v.empty() && v.back() == ' ') v.pop_back();
+    if (v.empty()) return usage_error("project", "--sweep: an empty value in '" + rest + "'");
+    syntax::SynTerm t;
+    if (parse_value("sweep", v, t, diags)) sw.values.push_back({v, t});
+  }
+  return -1;
+}
 
 }  // namespace
 
 int cmd_project(const std::vector<std::string>& args) {
   po::options_description opts("Options");
   opts.add_options()("help,h", "show this help")
-      ("main", po::value<std::string>()->default_value("main"), "entry procedure")
-      ("query", po::value<std::vector<std::string>>(), "a query/2 name, a formula (probability) or a numeric expression (expected value); repeatable; default: every query/2 clause")
+      ("main", po::value<std::vector<std::string>>(), "entry procedure (default main); repeatable: several plans side by side, a column per plan")
+      ("query", po::value<std::vector<std::string>>(), "a query/2 name, a formula (probability), a numeric expression (expected value), dist(E) or given(Q, G); repeatable; default: every query/2 clause")
       ("horizon", po::value<std::string>(), "cut runs whose clock would pass T")
       ("max-steps", po::value<uint64_t>(), "cut runs longer than N transitions")
       ("exact", "exact rational arithmetic; probabilities also printed as fractions")
       ("samples", po::value<uint64_t>(), "Monte Carlo projection with N sampled runs (95% intervals; not with --exact)")
       ("seed", po::value<uint64_t>(), "random seed for --samples (default: from the clock; always printed)")
       ("threads", po::value<unsigned>()->default_value(1), "worker threads, 1 to 256: for --samples, or for exact projection one initial situation per task (same result for any K)")
-      ("traces", po::value<size_t>(), "also print the K most probable runs, action by action")
+      ("traces", po::value<size_t>(), "also print K runs action by action: the K most probable, or with --samples the first K sampled runs")
+      ("explain", "say where the mass that is not final went: blocked runs' waiting tests and impossible actions, cut runs' positions")
+      ("set", po::value<std::vector<std::string>>(), "Name=V: give parameter Name (a param/2 clause) the value V; repeatable")
+      ("sweep", po::value<std::string>(), "Name=LO:HI:STEP or Name=V1,V2,...: project once per value of parameter Name (one table, a row per value)")
       ("max-configs", po::value<uint64_t>(), "stop with an error once N configurations are live")
       ("no-merge", "enumerate runs without merging equal configurations (the naive method)")
       ("stats", "print configurations, transitions, merges, peak configurations, peak memory, seconds")
@@ -46,8 +126,10 @@ int cmd_project(const std::vector<std::string>& args) {
   if (!vm.count("file")) return usage_error("project", "no input file");
   std::string format = vm["format"].as<std::string>();
   if (format != "text" && format != "json") return usage_error("project", "--format must be text or json");
-  bool exact = vm.count("exact") > 0;
-  projection::Limits lim;
+  ProjectOptions po;
+  po.exact = vm.count("exact") > 0;
+  po.no_merge = vm.count("no-merge") > 0;
+  projection::Limits& lim = po.lim;
   if (vm.count("horizon")) {
     auto h = support::Num::parse(vm["horizon"].as<std::string>());
     if (!h) return usage_error("project", "--horizon needs a non-negative number, got '" + vm["horizon"].as<std::string>() + "'");
@@ -55,41 +137,98 @@ int cmd_project(const std::vector<std::string>& args) {
   }
   if (vm.count("max-steps")) lim.max_steps = vm["max-steps"].as<uint64_t>();
   if (vm.count("max-configs")) lim.max_configs = vm["max-configs"].as<uint64_t>();
+  lim.explain = vm.count("explain") > 0;
   if (vm.count("samples") && vm.count("no-merge")) return usage_error("project", "--samples and --no-merge exclude each other");
   if (vm.count("samples") && vm.count("exact"))
     return usage_error("project", "--samples and --exact exclude each other (sampling estimates are floating point)");
   if (vm.count("samples") && vm["samples"].as<uint64_t>() == 0) return usage_error("project", "--samples needs N >= 1");
   if (vm["threads"].as<unsigned>() == 0 || vm["threads"].as<unsigned>() > 256)
     return usage_error("project", "--threads needs K between 1 and 256");
+  if (vm.count("samples")) po.samples = vm["samples"].as<uint64_t>();
+  po.seed = vm.count("seed") ? vm["seed"].as<uint64_t>() : projection::clock_seed();
+  po.threads = vm["threads"].as<unsigned>();
+  po.threads_given = !vm["threads"].defaulted();
+  if (vm.count("traces")) po.traces = vm["traces"].as<size_t>();
+  po.progress = isatty(2) != 0;
   std::string file = vm["file"].as<std::string>();
-  std::string main = vm["main"].as<std::string>();
+  std::vector<std::string> mains = vm.count("main") ? vm["main"].as<std::vector<std::string>>() : std::vector<std::string>{"main"};
+  for (size_t i = 0; i < mains.size(); ++i)
+    for (size_t j = 0; j < i; ++j)
+      if (mains[i] == mains[j]) return usage_error("project", "--main " + mains[i] + " is given twice");
 
-  domain::Domain d;
+  // --set and --sweep: parameter values, checked when the file is loaded.
   support::Diagnostics diags;
-  // GOLOG_rp restrictions apply when the plan appeals to beliefs (closed loop).
-  if (!load_and_check(file, main, check::CheckOptions::Rp::Belief, d, diags)) return kFail;
-  bool closed = check::uses_belief(d, main);
-  std::vector<QuerySpec> qs;
-  if (vm.count("query")) {
-    for (auto& qtext : vm["query"].as<std::vector<std::string>>()) {
-      bool named = false;
-      for (auto& q : d.queries)
-        if (q.name == qtext) {
-          qs.push_back({q.name, q.expr});
-          named = true;
-        }
-      if (named) continue;
-      ast::T t;
-      if (parse_cli_term("query", qtext, d, t, diags)) qs.push_back({qtext, t});
+  std::map<std::string, syntax::SynTerm> sets;
+  if (vm.count("set"))
+    for (auto& a : vm["set"].as<std::vector<std::string>>()) {
+      auto eq = a.find('=');
+      if (eq == std::string::npos || !is_name(a.substr(0, eq)))
+        return usage_error("project", "--set needs Name=V (a parameter name and a value), got '" + a + "'");
+      std::string name = a.substr(0, eq);
+      if (sets.count(name)) return usage_error("project", "--set " + name + " is given twice");
+      syntax::SynTerm t;
+      if (parse_value("set", a.substr(eq + 1), t, diags)) sets[name] = t;
     }
-  } else {
-    for (auto& q : d.queries) qs.push_back({q.name, q.expr});
+  std::optional<Sweep> sweep;
+  if (vm.count("sweep")) {
+    sweep.emplace();
+    int src = parse_sweep(vm["sweep"].as<std::string>(), *sweep, diags);
+    if (src >= 0) return src;
+    if (sets.count(sweep->name)) return usage_error("project", "parameter '" + sweep->name + "' is both --set and --sweep");
   }
   if (diags.has_errors()) {
     print_diags(diags);
     return kFail;
   }
-  print_diags(diags);  // warnings
+  size_t nvalues = sweep ? sweep->values.size() : 1;
+  if (file == "-" && nvalues * mains.size() > 1)
+    return usage_error("project", "several --main or a --sweep read the file once per projection: give a file, not '-'");
+
+  // Load and check once per (value, plan) before projecting anything, so
+  // that a mistake in any of them stops the command before any output.
+  struct Loaded {
+    std::unique_ptr<domain::Domain> d;
+    std::string main;
+    std::optional<std::pair<std::string, std::string>> sweep;
+    std::vector<QuerySpec> qs;
+  };
+  std::vector<Loaded> loaded;
+  for (size_t vi = 0; vi < nvalues; ++vi)
+    for (auto& main : mains) {
+      Loaded l;
+      l.d = std::make_unique<domain::Domain>();
+      l.main = main;
+      l.d->param_overrides = sets;
+      if (sweep) {
+        l.d->param_overrides[sweep->name] = sweep->values[vi].second;
+        l.sweep = std::make_pair(sweep->name, sweep->values[vi].first);
+      }
+      support::Diagnostics ds;
+      // GOLOG_rp restrictions apply when the plan appeals to beliefs (closed loop).
+      if (!load_and_check(file, main, check::CheckOptions::Rp::Belief, *l.d, ds)) return kFail;
+      const domain::Domain& d = *l.d;
+      if (vm.count("query")) {
+        for (auto& qtext : vm["query"].as<std::vector<std::string>>()) {
+          bool named = false;
+          for (auto& q : d.queries)
+            if (q.name == qtext) {
+              l.qs.push_back({q.name, q.expr});
+              named = true;
+            }
+          if (named) continue;
+          ast::T t;
+          if (parse_cli_term("query", qtext, d, t, ds)) l.qs.push_back({qtext, t});
+        }
+      } else {
+        for (auto& q : d.queries) l.qs.push_back({q.name, q.expr});
+      }
+      if (ds.has_errors()) {
+        print_diags(ds);
+        return kFail;
+      }
+      if (loaded.empty()) print_diags(ds);  // warnings, once
+      loaded.push_back(std::move(l));
+    }
 
   bool tty = isatty(2) != 0;
   bool progress_shown = false;
@@ -109,101 +248,32 @@ int cmd_project(const std::vector<std::string>& args) {
       if (secs > 10 && secs < 12.5)
         std::cerr << "\npgolog project: note: if the program can loop forever, give --horizon T or --max-steps N (Ctrl-C stops)\n";
     };
-  semantics::Engine e(d);
-  try {
-    bool draw_priors = vm.count("samples") && !closed && d.initial_beliefs.empty() && !vm.count("traces");
-    std::vector<std::pair<support::Num, semantics::State>> init;
-    if (!draw_priors) init = projection::initial_situations(e);
-    ast::T mainp = ast::atom(main);
-    ast::T prog = d.has_processes() ? ast::compound("withPol", {ast::atom(ast::names().kernel), mainp}) : mainp;
-    Report r;
-    if (vm.count("samples")) {
-      projection::SampleOptions so;
-      so.samples = vm["samples"].as<uint64_t>();
-      so.seed = vm.count("seed") ? vm["seed"].as<uint64_t>() : projection::clock_seed();
-      so.threads = vm["threads"].as<unsigned>();
-      so.closed_loop = closed;
-      so.progress = isatty(2) != 0;
-      so.draw_priors = draw_priors;
-      r = projection::project_sampled(d, init, prog, lim, qs, so);
-    } else if (!vm["threads"].defaulted() && !vm.count("no-merge")) {
-      unsigned k = vm["threads"].as<unsigned>();
-      r = exact ? projection::project_exact_threads<support::Rational>(d, init, prog, closed, lim, qs, k, true)
-                : projection::project_exact_threads<double>(d, init, prog, closed, lim, qs, k, false);
-    } else if (closed) {
-      r = exact ? projection::project_closed_loop<support::Rational>(e, init, prog, lim, qs, vm.count("no-merge") > 0, true)
-                : projection::project_closed_loop<double>(e, init, prog, lim, qs, vm.count("no-merge") > 0, false);
-    } else {
-      projection::PlainStepper st(e);
-      std::vector<projection::Start> starts;
-      for (auto& [w, s] : init) starts.push_back({w, projection::Config{prog, s, nullptr, 0}});
-      bool naive = vm.count("no-merge") > 0;
-      if (exact) {
-        auto o = naive ? projection::project_naive<support::Rational>(st, starts, lim)
-                       : projection::project_exact<support::Rational>(st, starts, lim);
-        if (o.error) throw semantics::RuntimeError{o.error_loc, o.error_message};
-        r = projection::make_report(e, o, qs, true, nullptr);
-      } else {
-        auto o = naive ? projection::project_naive<double>(st, starts, lim) : projection::project_exact<double>(st, starts, lim);
-        if (o.error) throw semantics::RuntimeError{o.error_loc, o.error_message};
-        r = projection::make_report(e, o, qs, false, nullptr);
-      }
+  std::vector<ProjectCase> cases;
+  for (auto& l : loaded) {
+    try {
+      ProjectCase c;
+      c.main = l.main;
+      c.sweep = l.sweep;
+      for (auto& [name, p] : l.d->params) c.params.push_back({name, domain::param_text(p.value)});
+      c.result = project_one(*l.d, l.main, l.qs, po);
+      cases.push_back(std::move(c));
+    } catch (const semantics::RuntimeError& err) {
+      if (progress_shown && tty) std::cerr << "\r" << std::string(78, ' ') << "\r";
+      print_runtime_error(err);
+      if (loaded.size() > 1)
+        std::cerr << "pgolog project: note: in the projection of '" << l.main << "'"
+                  << (l.sweep ? " with " + l.sweep->first + "=" + l.sweep->second : std::string()) << "\n";
+      return kFail;
     }
-    r.program = main;
-    if (progress_shown && tty) std::cerr << "\r" << std::string(78, ' ') << "\r";
-    std::vector<projection::Trace> traces;
-    if (vm.count("traces")) {
-      std::string err;
-      support::Loc eloc;
-      size_t k = vm["traces"].as<size_t>();
-      if (closed) {
-        belief::Updater<double> u(e);
-        projection::ClosedStepper<double> st(e, u);
-        auto starts = projection::closed_loop_starts(u, init, prog);
-        traces = projection::most_probable_runs(st, starts, lim, k, exact, err, eloc);
-      } else {
-        projection::PlainStepper st(e);
-        std::vector<projection::Start> starts;
-        for (auto& [w, s] : init) starts.push_back({w, projection::Config{prog, s, nullptr, 0}});
-        traces = projection::most_probable_runs(st, starts, lim, k, exact, err, eloc);
-      }
-      if (!err.empty()) throw semantics::RuntimeError{eloc, err};
-    }
-    auto time_json = [](const support::Num& t) -> nlohmann::ordered_json {
-      if (t.exact() && t.is_integer()) return t.num();
-      return support::json_round(t.to_double());
-    };
-    if (format == "json") {
-      nlohmann::ordered_json arr = nlohmann::ordered_json::array();
-      for (auto& t : traces) {
-        nlohmann::ordered_json x;
-        x["probability"] = support::json_round(t.p);
-        if (exact) x["exact"] = t.exact;
-        x["status"] = t.status;
-        x["initial"] = t.start_index + 1;
-        nlohmann::ordered_json steps = nlohmann::ordered_json::array();
-        for (auto& s : t.steps) steps.push_back({{"t", time_json(s.time)}, {"action", ast::show(s.action)}});
-        x["actions"] = steps;
-        arr.push_back(x);
-      }
-      print_json(r, exact, vm.count("stats") > 0, vm.count("traces") ? &arr : nullptr);
-    } else {
-      print_text(r, file, draw_priors ? 0 : init.size(), exact, vm.count("stats") > 0);
-      if (vm.count("traces")) {
-        std::cout << "most probable runs\n";
-        size_t i = 0;
-        for (auto& t : traces) {
-          std::cout << fmt::format("  #{} p={}{} {} (initial situation {})\n", ++i, support::fmt_num(t.p),
-                                   exact ? " (" + t.exact + ")" : "", t.status, t.start_index + 1);
-          for (auto& s : t.steps) std::cout << fmt::format("      t={:<8} {}\n", s.time.to_string(), ast::show(s.action));
-        }
-      }
-    }
-  } catch (const semantics::RuntimeError& err) {
-    std::cout.flush();
-    print_runtime_error(err);
-    return kFail;
   }
+  if (progress_shown && tty) std::cerr << "\r" << std::string(78, ' ') << "\r";
+  OutputOptions oo;
+  oo.file = file;
+  oo.exact = po.exact;
+  oo.stats = vm.count("stats") > 0;
+  oo.json = format == "json";
+  oo.table = loaded.size() > 1 || sweep.has_value();
+  print_cases(cases, oo);
   return kOk;
 }
 

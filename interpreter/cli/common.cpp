@@ -36,6 +36,7 @@ bool load_and_check(const std::string& file, const std::string& main, check::Che
     print_diags(diags);
     return false;
   }
+  domain::check_params(d, diags);
   check::CheckOptions co;
   co.main = main;
   co.require_main = true;
@@ -50,8 +51,11 @@ bool parse_cli_term(const std::string& what, const std::string& text, const doma
   syntax::SynTerm t;
   size_t before = diags.error_count();
   if (!syntax::parse_term(id, t, diags)) return false;
+  domain::substitute_params(d, t);
   if (as_program)
     check::check_program_term(d, t, false, diags);
+  else if (what == "query")
+    check::check_query(d, t, diags);
   else
     check::check_expression(d, t, diags);
   out = domain::lower(t, diags);

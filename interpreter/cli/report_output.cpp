@@ -2,9 +2,12 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "cli/explain_output.hpp"
 #include "support/format.hpp"
 
 namespace pg::cli {
@@ -33,7 +36,54 @@ nlohmann::ordered_json stats_json(const projection::Stats& s, bool full) {
 
 }  // namespace
 
+nlohmann::ordered_json dist_value_json(const projection::DistValue& v) {
+  if (v.is_num) {
+    if (v.num.exact() && v.num.is_integer()) return v.num.num();
+    return support::json_round(v.num.to_double());
+  }
+  if (v.text == "true") return true;
+  if (v.text == "false") return false;
+  return v.text;
+}
+
+nlohmann::ordered_json query_json(const projection::QueryResult& q, bool exact) {
+  nlohmann::ordered_json x;
+  x["name"] = q.name;
+  x["formula"] = q.formula;
+  x["kind"] = q.distribution ? "distribution" : q.probability ? "probability" : "expectation";
+  if (q.distribution) {
+    if (q.undefined) {
+      x["values"] = nullptr;
+      return x;
+    }
+    nlohmann::ordered_json vs = nlohmann::ordered_json::array();
+    for (auto& e : q.values) {
+      nlohmann::ordered_json v;
+      v["value"] = dist_value_json(e.value);
+      if (exact && e.value.is_num && !e.value.num.is_integer() && e.value.num.exact())
+        v["value_exact"] = e.value.num.fraction();
+      v["p"] = support::json_round(e.p);
+      if (exact) v["exact"] = e.exact;
+      if (e.interval) v["interval"] = {support::json_round(e.interval->first), support::json_round(e.interval->second)};
+      vs.push_back(v);
+    }
+    x["values"] = vs;
+    return x;
+  }
+  if (q.value)
+    x["value"] = support::json_round(*q.value);
+  else
+    x["value"] = nullptr;
+  if (exact) x["exact"] = q.value ? nlohmann::ordered_json(q.exact) : nlohmann::ordered_json(nullptr);
+  if (q.interval) x["interval"] = {support::json_round(q.interval->first), support::json_round(q.interval->second)};
+  return x;
+}
+
 void print_json(const Report& r, bool exact, bool full_stats, const nlohmann::ordered_json* traces) {
+  std::cout << report_json(r, exact, full_stats, traces).dump() << "\n";
+}
+
+nlohmann::ordered_json report_json(const Report& r, bool exact, bool full_stats, const nlohmann::ordered_json* traces) {
   nlohmann::ordered_json j;
   j["program"] = r.program;
   j["final"] = support::json_round(r.final);
@@ -47,30 +97,41 @@ void print_json(const Report& r, bool exact, bool full_stats, const nlohmann::or
   if (r.samples) j["samples"] = *r.samples;
   if (r.seed) j["seed"] = *r.seed;
   nlohmann::ordered_json qs = nlohmann::ordered_json::array();
-  for (auto& q : r.queries) {
-    nlohmann::ordered_json x;
-    x["name"] = q.name;
-    x["formula"] = q.formula;
-    x["kind"] = q.probability ? "probability" : "expectation";
-    if (q.value)
-      x["value"] = support::json_round(*q.value);
-    else
-      x["value"] = nullptr;
-    if (exact) x["exact"] = q.value ? nlohmann::ordered_json(q.exact) : nlohmann::ordered_json(nullptr);
-    if (q.interval)
-      x["interval"] = {support::json_round(q.interval->first), support::json_round(q.interval->second)};
-    qs.push_back(x);
-  }
+  for (auto& q : r.queries) qs.push_back(query_json(q, exact));
   j["queries"] = qs;
+  if (r.explain) j["explain"] = explain_json(*r.explain, exact);
   j["stats"] = stats_json(r.stats, full_stats);
   if (traces) j["traces"] = *traces;
-  std::cout << j.dump() << "\n";
+  return j;
 }
 
-static std::string with_exact(double v, const std::string& ex, bool exact) {
+std::string with_exact(double v, const std::string& ex, bool exact) {
   std::string s = support::fmt_num(v);
   if (exact && !ex.empty() && ex != s) s += "  (" + ex + ")";
   return s;
+}
+
+std::string dist_table(const projection::QueryResult& q, bool exact, const std::string& indent) {
+  std::vector<std::string> vals, ps;
+  size_t wv = 1, wp = 1;
+  for (auto& e : q.values) {
+    std::string p = with_exact(e.p, e.exact, exact);
+    if (e.interval)
+      p += fmt::format("  95% [{}, {}]", support::fmt_num(e.interval->first), support::fmt_num(e.interval->second));
+    vals.push_back(e.value.text);
+    ps.push_back(p);
+    wv = std::max(wv, vals.back().size());
+    wp = std::max(wp, p.size());
+  }
+  std::string out;
+  for (size_t i = 0; i < q.values.size(); ++i) {
+    // One '#' per 2.5% of probability, at least one for a value that occurs.
+    double p = std::clamp(q.values[i].p, 0.0, 1.0);
+    size_t bar = static_cast<size_t>(std::lround(p * 40));
+    if (bar == 0 && p > 0) bar = 1;
+    out += fmt::format("{}{:>{}}  {:<{}}  {}\n", indent, vals[i], wv, ps[i], wp, std::string(bar, '#'));
+  }
+  return out;
 }
 
 void print_text(const Report& r, const std::string& file, size_t nstarts, bool exact, bool stats) {
@@ -80,16 +141,24 @@ void print_text(const Report& r, const std::string& file, size_t nstarts, bool e
   std::cout << fmt::format("  final    {}\n", with_exact(r.final, r.final_exact, exact));
   std::cout << fmt::format("  blocked  {}\n", with_exact(r.blocked, r.blocked_exact, exact));
   std::cout << fmt::format("  cut      {}\n", with_exact(r.cut, r.cut_exact, exact));
+  if (r.explain) std::cout << explain_text(*r.explain, exact);
   if (!r.queries.empty()) {
     size_t w = 4, wf = 7;
     for (auto& q : r.queries) w = std::max(w, q.name.size()), wf = std::max(wf, q.formula.size());
     std::cout << "queries\n";
     for (auto& q : r.queries) {
-      std::string v = q.value ? with_exact(*q.value, q.exact, exact) : "none (no final run)";
+      const char* kind = q.distribution ? "distribution" : q.probability ? "probability" : "expectation";
+      if (q.distribution) {
+        std::cout << fmt::format("  {:<{}}  {:<{}}  {}{}\n", q.name, w, q.formula, wf, kind,
+                                 q.undefined ? "  none (the condition has probability 0)" : "");
+        std::cout << dist_table(q, exact, "    ");
+        continue;
+      }
+      std::string v = q.value ? with_exact(*q.value, q.exact, exact)
+                              : q.undefined ? "none (the condition has probability 0)" : "none (no final run)";
       if (q.interval)
         v += fmt::format("  95% [{}, {}]", support::fmt_num(q.interval->first), support::fmt_num(q.interval->second));
-      std::cout << fmt::format("  {:<{}}  {:<{}}  {:<11}  {}\n", q.name, w, q.formula, wf,
-                               q.probability ? "probability" : "expectation", v);
+      std::cout << fmt::format("  {:<{}}  {:<{}}  {:<11}  {}\n", q.name, w, q.formula, wf, kind, v);
     }
   }
   if (stats) {

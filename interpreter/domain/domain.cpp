@@ -336,6 +336,8 @@ struct Loader {
           return;
         }
       d.queries.push_back(QueryDecl{ast::sym_name(name->name), t->arg(1), loc});
+    } else if (f == "param" && n == 2) {
+      // declared (and substituted) by apply_params before the clauses are lowered
     } else if (f == "include" && n == 1) {
       T p = t->arg(0);
       if (!(p->is_atom() || p->kind == Kind::String)) {
@@ -367,7 +369,7 @@ struct Loader {
       load_clauses(d, std::move(cl), path.parent_path().string(), diags, opt, redefined, include_depth + 1);
     } else {
       bad("unknown clause '" + sig_text(t->name, n) +
-          "': expected domain, fluent, observable, action, poss, initially, initial_belief, proc, process, query or include");
+          "': expected domain, fluent, observable, action, poss, initially, initial_belief, proc, process, query, param or include");
     }
   }
 };
@@ -379,6 +381,7 @@ T lower(const SynTerm& s, support::Diagnostics& diags) { return lower_rec(s, dia
 void load_clauses(Domain& d, std::vector<SynTerm> clauses, const std::string& base_dir, support::Diagnostics& diags,
                   const LoadOptions& opt, std::vector<std::string>* redefined, int include_depth) {
   Loader l{d, diags, opt, redefined, base_dir, include_depth};
+  apply_params(d, clauses, diags);
   for (auto& c : clauses) {
     d.clauses.push_back(std::make_unique<SynTerm>(std::move(c)));
     const SynTerm& s = *d.clauses.back();

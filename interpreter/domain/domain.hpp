@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "ast/term.hpp"
+#include "domain/params.hpp"
 #include "grammar/syntax.hpp"
 #include "support/diagnostics.hpp"
 
@@ -98,6 +99,10 @@ class Domain {
   std::vector<ProcessDecl> processes;
   std::vector<QueryDecl> queries;
   std::vector<std::pair<T, Loc>> observable_decls;
+  // Parameters (param/2) by name, and the values --set / --sweep give them
+  // (set before loading; see params.hpp).
+  std::map<std::string, ParamDecl> params;
+  std::map<std::string, syntax::SynTerm> param_overrides;
   // Files loaded so far, by canonical path: an include of one of them is
   // skipped (each file is read once, so a file included from two places, or
   // a cycle of includes, defines nothing twice).

@@ -38,6 +38,17 @@ struct NumLess {
 };
 
 template <class W>
+void add_stuck(std::vector<EndConfig<W>>& v, std::unordered_map<Config, size_t, ConfigHash>& idx, const Config& c,
+               const W& w) {
+  Config k{c.prog, c.s, c.aux, 0};
+  auto [it, fresh] = idx.emplace(k, v.size());
+  if (fresh)
+    v.push_back(EndConfig<W>{k, w, false, c.s->start});
+  else
+    v[it->second].w += w;
+}
+
+template <class W>
 void add_end(std::vector<EndMass<W>>& v, std::unordered_map<Config, size_t, ConfigHash>& idx, const Config& c,
              const W& w) {
   Config k{nullptr, c.s, c.aux, 0};
@@ -139,7 +150,8 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
     spare.pop_back();
     return b;
   };
-  std::unordered_map<Config, size_t, ConfigHash> fidx, bidx;
+  std::unordered_map<Config, size_t, ConfigHash> fidx, bidx, sidx;
+  out.explained = lim.explain;
   uint64_t live_agenda = 0;
   for (auto& s : starts) {
     auto [e, fresh] = bucket_at(s.c.s->start).emplace(s.c, weight_from<W>(s.w));
@@ -163,6 +175,8 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
           for (auto& [c, w] : b) gc.mark(c);
         for (auto& e : out.finals) gc.mark(e.s);
         for (auto& e : out.blockeds) gc.mark(e.s);
+        for (auto& e : out.stuck_ends) gc.mark(e.at);
+        for (auto& e : out.cut_ends) gc.mark(e.at);
         out.stats.collected += gc.sweep(st);
         ++out.stats.collections;
       }
@@ -174,6 +188,7 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
         }
       }
       auto first = agenda.begin();
+      const Num now = first->first;
       Bucket bucket = std::move(first->second);
       agenda.erase(first);
       live_agenda -= bucket.size();
@@ -246,6 +261,10 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
               nd.end = static_cast<int>(ends.size());
               ends.push_back(End{res.at, res.time});
             }
+            if (cut && lim.explain) {  // where the run is when --max-steps cuts it
+              nd.end = static_cast<int>(ends.size());
+              ends.push_back(End{res.at, res.time});
+            }
             if (lim.max_configs && nodes.size() + live_agenda > *lim.max_configs)
               throw RuntimeError{{}, "more than " + std::to_string(*lim.max_configs) +
                                          " configurations are live (--max-configs); projection stopped"};
@@ -273,6 +292,7 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
         if (support::is_zero(n.w)) continue;
         if (n.cut) {
           out.cut += n.w;
+          if (lim.explain) out.cut_ends.push_back(EndConfig<W>{ends[static_cast<size_t>(n.end)].at, n.w, false, now});
           continue;
         }
         switch (static_cast<Resolution::Kind>(n.kind)) {
@@ -283,12 +303,14 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
           case Resolution::Blocked:
             out.blocked += n.w;
             add_end(out.blockeds, bidx, ends[static_cast<size_t>(n.end)].at, n.w);
+            if (lim.explain) add_stuck(out.stuck_ends, sidx, ends[static_cast<size_t>(n.end)].at, n.w);
             break;
           case Resolution::Jump: {
             ++out.stats.transitions;
             const End& en = ends[static_cast<size_t>(n.end)];
             if (lim.horizon && *lim.horizon < en.time) {
               out.cut += n.w;
+              if (lim.explain) out.cut_ends.push_back(EndConfig<W>{en.at, n.w, true, now});
               break;
             }
             auto [e, fresh] = bucket_at(en.time).emplace(en.at, n.w);
@@ -318,6 +340,8 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
       index.clear();
       for (auto& e : out.finals) gc.mark(e.s);
       for (auto& e : out.blockeds) gc.mark(e.s);
+      for (auto& e : out.stuck_ends) gc.mark(e.at);
+      for (auto& e : out.cut_ends) gc.mark(e.at);
       out.stats.collected += gc.sweep(st);
       ++out.stats.collections;
     }
@@ -334,7 +358,8 @@ template <class W>
 Outcome<W> project_naive(Stepper& st, const std::vector<Start>& starts, const Limits& lim) {
   auto t0 = std::chrono::steady_clock::now();
   Outcome<W> out;
-  std::unordered_map<Config, size_t, ConfigHash> fidx, bidx;
+  std::unordered_map<Config, size_t, ConfigHash> fidx, bidx, sidx;
+  out.explained = lim.explain;
   struct Item {
     Config c;
     W w;
@@ -361,11 +386,13 @@ Outcome<W> project_naive(Stepper& st, const std::vector<Start>& starts, const Li
         case Resolution::Blocked:
           out.blocked += it.w;
           add_end(out.blockeds, bidx, r.at, it.w);
+          if (lim.explain) add_stuck(out.stuck_ends, sidx, r.at, it.w);
           break;
         case Resolution::Jump:
           ++out.stats.transitions;
           if (lim.horizon && *lim.horizon < r.time) {
             out.cut += it.w;
+            if (lim.explain) out.cut_ends.push_back(EndConfig<W>{r.at, it.w, true, it.c.s->start});
           } else {
             stack.push_back(Item{r.at, it.w, it.steps, 0});
           }
@@ -373,6 +400,7 @@ Outcome<W> project_naive(Stepper& st, const std::vector<Start>& starts, const Li
         case Resolution::Step:
           if (lim.max_steps && it.steps >= *lim.max_steps) {
             out.cut += it.w;
+            if (lim.explain) out.cut_ends.push_back(EndConfig<W>{r.at, it.w, false, r.at.s->start});
             break;
           }
           if (!lim.max_steps && it.same_time > 10000000) {

@@ -32,11 +32,23 @@ struct EndMass {
   W w{};
 };
 
+// A blocked or cut end configuration, kept for --explain.
+template <class W>
+struct EndConfig {
+  Config at;
+  W w{};
+  bool horizon = false;  // cut by --horizon (else by --max-steps; blocked: unused)
+  Num time;              // the clock when the run was cut
+};
+
 template <class W>
 struct Outcome {
   W final{}, blocked{}, cut{};
   std::vector<EndMass<W>> finals;  // final configurations, merged by (state, aux), in order of first arrival
   std::vector<EndMass<W>> blockeds;
+  // Only under Limits::explain: blocked configurations (merged) and cut ones.
+  bool explained = false;
+  std::vector<EndConfig<W>> stuck_ends, cut_ends;
   Stats stats;
   bool error = false;
   support::Loc error_loc;

@@ -1,6 +1,7 @@
 #include "projection/report.hpp"
 
 #include <cmath>
+#include <map>
 #include <type_traits>
 
 #include "ast/printer.hpp"
@@ -9,6 +10,14 @@
 namespace pg::projection {
 
 using support::Rational;
+
+namespace {
+
+struct DistLess {
+  bool operator()(const DistValue& a, const DistValue& b) const { return dist_less(a, b); }
+};
+
+}  // namespace
 
 template <class W>
 Sums<W> query_sums(semantics::Engine& e, const Outcome<W>& o, const std::vector<QuerySpec>& qs,
@@ -20,27 +29,48 @@ Sums<W> query_sums(semantics::Engine& e, const Outcome<W>& o, const std::vector<
   r.stats = o.stats;
   const semantics::BeliefView* saved = e.belief();
   for (auto& q : qs) {
-    bool prob = check::is_formula(e.domain(), q.expr);
-    W acc{};
+    QueryForm form = query_form(e.domain(), q.expr);
+    QuerySum<W> qsum;
+    std::map<DistValue, W, DistLess> dist;
     for (auto& f : o.finals) {
       e.set_belief(bel ? bel(f.aux) : nullptr);
-      if (prob) {
-        if (e.holds(q.expr, f.s)) acc += f.w;
-      } else {
-        Num v = e.number_value(q.expr, f.s);
-        if constexpr (std::is_same_v<W, Rational>) {
-          // An overflow made the value a double; only finite ones have a fraction.
-          if (!v.exact() && !std::isfinite(v.to_double()))
-            throw semantics::RuntimeError{support::Loc{}, "the query '" + q.name + "' has the value " +
-                                                                  v.to_string() + " in a final state (an overflow), " +
-                                                                  "which --exact cannot add up; drop --exact"};
+      if (form.cond && !e.holds(form.cond, f.s)) continue;
+      qsum.cond += f.w;
+      switch (form.kind) {
+        case QueryKind::Probability:
+          if (e.holds(form.expr, f.s)) qsum.acc += f.w;
+          break;
+        case QueryKind::Distribution:
+          dist[dist_value(e, form, f.s)] += f.w;
+          break;
+        case QueryKind::Expectation: {
+          Num v = e.number_value(form.expr, f.s);
+          if constexpr (std::is_same_v<W, Rational>) {
+            // An overflow made the value a double; only finite ones have a fraction.
+            if (!v.exact() && !std::isfinite(v.to_double()))
+              throw semantics::RuntimeError{support::Loc{}, "the query '" + q.name + "' has the value " +
+                                                                    v.to_string() + " in a final state (an overflow), " +
+                                                                    "which --exact cannot add up; drop --exact"};
+          }
+          qsum.acc += f.w * support::weight_from<W>(v);
+          break;
         }
-        acc += f.w * support::weight_from<W>(v);
       }
     }
     e.set_belief(saved);
-    r.acc.push_back(acc);
+    qsum.dist.assign(dist.begin(), dist.end());
+    r.acc.push_back(std::move(qsum));
   }
+  r.explained = o.explained;
+  for (auto& en : o.stuck_ends) {
+    e.set_belief(bel && en.at.aux ? bel(en.at.aux) : nullptr);
+    explain_blocked(e, en.at, en.w, r.explain);
+  }
+  for (auto& en : o.cut_ends) {
+    e.set_belief(bel && en.at.aux ? bel(en.at.aux) : nullptr);
+    explain_cut(e, en.at, en.horizon, en.time, en.w, r.explain);
+  }
+  e.set_belief(saved);
   return r;
 }
 
@@ -49,12 +79,21 @@ Report report_from_sums(const domain::Domain& d, const std::vector<Sums<W>>& par
                         bool exact) {
   Report r;
   W final{}, blocked{}, cut{};
-  std::vector<W> acc(qs.size());
+  std::vector<W> acc(qs.size()), cond(qs.size());
+  std::vector<std::map<DistValue, W, DistLess>> dist(qs.size());
+  bool explained = false;
+  ExplainSums<W> explain;
   for (auto& p : parts) {
+    explained = explained || p.explained;
+    explain.add(p.explain);
     final += p.final;
     blocked += p.blocked;
     cut += p.cut;
-    for (size_t i = 0; i < qs.size(); ++i) acc[i] += p.acc[i];
+    for (size_t i = 0; i < qs.size(); ++i) {
+      acc[i] += p.acc[i].acc;
+      cond[i] += p.acc[i].cond;
+      for (auto& [v, w] : p.acc[i].dist) dist[i][v] += w;
+    }
     r.stats.configurations += p.stats.configurations;
     r.stats.transitions += p.stats.transitions;
     r.stats.merges += p.stats.merges;
@@ -80,17 +119,35 @@ Report report_from_sums(const domain::Domain& d, const std::vector<Sums<W>>& par
     r.blocked_exact = support::exact_text(blk);
     r.cut_exact = support::exact_text(ct);
   }
+  if (explained) r.explain = explanation_of(explain, total, exact);
   for (size_t i = 0; i < qs.size(); ++i) {
+    QueryForm form = query_form(d, qs[i].expr);
     QueryResult qr;
     qr.name = qs[i].name;
     qr.formula = ast::show(qs[i].expr);
-    qr.probability = check::is_formula(d, qs[i].expr);
-    if (qr.probability) {
-      W v = acc[i] / total;
-      qr.value = support::to_double(v);
-      if (exact) qr.exact = support::exact_text(v);
-    } else if (!support::is_zero(final)) {
-      W v = acc[i] / final;
+    qr.probability = form.kind == QueryKind::Probability;
+    qr.distribution = form.kind == QueryKind::Distribution;
+    // Unconditioned probabilities and distributions are masses over all
+    // runs; expectations and everything under given(_, G) are relative to
+    // the final runs where G holds.
+    W den = form.cond ? cond[i] : form.kind == QueryKind::Expectation ? final : total;
+    if (support::is_zero(den)) {
+      qr.undefined = form.cond != nullptr;
+      if (form.kind == QueryKind::Probability && !form.cond) qr.value = 0;  // total is never 0
+      r.queries.push_back(std::move(qr));
+      continue;
+    }
+    if (form.kind == QueryKind::Distribution) {
+      for (auto& [v, w] : dist[i]) {
+        DistEntry de;
+        de.value = v;
+        W p = w / den;
+        de.p = support::to_double(p);
+        if (exact) de.exact = support::exact_text(p);
+        qr.values.push_back(std::move(de));
+      }
+    } else {
+      W v = acc[i] / den;
       qr.value = support::to_double(v);
       if (exact) qr.exact = support::exact_text(v);
     }

@@ -7,6 +7,8 @@
 #include <vector>
 
 #include "projection/exact.hpp"
+#include "projection/explain.hpp"
+#include "projection/query_form.hpp"
 
 namespace pg::projection {
 
@@ -15,13 +17,25 @@ struct QuerySpec {
   T expr = nullptr;
 };
 
+// One value of a dist(E) query with its mass (or, under given, its
+// conditional probability).
+struct DistEntry {
+  DistValue value;
+  double p = 0;
+  std::string exact;  // fraction under --exact
+  std::optional<std::pair<double, double>> interval;  // sampling only
+};
+
 struct QueryResult {
   std::string name;
   std::string formula;  // canonical text of the expression
   bool probability = true;
-  std::optional<double> value;  // nullopt: expectation with no final run
+  bool distribution = false;  // dist(E): `values` instead of `value`
+  std::optional<double> value;  // nullopt: expectation with no final run, or given with P(G) = 0
   std::string exact;            // fraction under --exact
   std::optional<std::pair<double, double>> interval;  // sampling only
+  std::vector<DistEntry> values;  // dist(E), in the canonical order of values
+  bool undefined = false;         // given(E, G) with P(G) = 0 (value null, values empty)
 };
 
 struct Report {
@@ -32,15 +46,26 @@ struct Report {
   Stats stats;
   std::optional<uint64_t> samples;
   std::optional<uint64_t> seed;
+  std::optional<Explanation> explain;  // --explain
 };
 
 // The additive parts of a report: masses and, per query, the mass where a
-// formula holds or the sum of w * value (for expectations).
+// formula holds or the sum of w * value (for expectations), restricted to
+// the final runs where the query's condition holds; the mass of those runs
+// (`cond`); and for dist(E) the mass of each value.
+template <class W>
+struct QuerySum {
+  W acc{};
+  W cond{};
+  std::vector<std::pair<DistValue, W>> dist;  // unordered; merged by report_from_sums
+};
 template <class W>
 struct Sums {
   W final{}, blocked{}, cut{};
-  std::vector<W> acc;
+  std::vector<QuerySum<W>> acc;
   Stats stats;
+  bool explained = false;  // --explain: `explain` holds the blocked and cut ends
+  ExplainSums<W> explain;
 };
 
 template <class W>

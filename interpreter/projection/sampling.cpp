@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <map>
 #include <mutex>
 #include <thread>
 
@@ -27,6 +28,8 @@ uint64_t mix_seed(uint64_t seed, uint64_t i) {
   return z ^ (z >> 31);
 }
 
+double uniform01(std::mt19937_64& g) { return static_cast<double>(g() >> 11) * (1.0 / 9007199254740992.0); }
+
 std::pair<double, double> wilson(uint64_t k, uint64_t n) {
   if (n == 0) return {0, 1};
   const double z = 1.959963984540054;
@@ -41,18 +44,24 @@ std::pair<double, double> wilson(uint64_t k, uint64_t n) {
 
 namespace {
 
+struct DistLess {
+  bool operator()(const DistValue& a, const DistValue& b) const { return dist_less(a, b); }
+};
+
 struct Acc {
   uint64_t final = 0, blocked = 0, cut = 0;
   std::vector<uint64_t> hits;      // probability queries
   std::vector<double> sum, sum2;   // expectation queries
-  std::vector<uint64_t> count;
+  std::vector<uint64_t> count;     // final runs where the query's condition holds
+  std::vector<std::map<DistValue, uint64_t, DistLess>> dist;  // dist queries
+  ExplainSums<double> explain;  // --explain: counts of runs
   Stats stats;
 };
 
-double uniform(std::mt19937_64& g) { return static_cast<double>(g() >> 11) * (1.0 / 9007199254740992.0); }
+double uniform(std::mt19937_64& g) { return uniform01(g); }
 
 void worker(const domain::Domain& d, const std::vector<std::pair<Num, State>>& init, T prog, const Limits& lim,
-            const std::vector<QuerySpec>& qs, const std::vector<bool>& is_prob, const SampleOptions& opt,
+            const std::vector<QuerySpec>& qs, const std::vector<QueryForm>& forms, const SampleOptions& opt,
             std::atomic<uint64_t>& next, Acc& acc, std::string& error, support::Loc& eloc, std::mutex& em,
             std::atomic<uint64_t>& done, std::exception_ptr& other) {
   // Every worker interns into its own generation: no locks, and in plain
@@ -75,6 +84,7 @@ void worker(const domain::Domain& d, const std::vector<std::pair<Num, State>>& i
   acc.sum.assign(qs.size(), 0);
   acc.sum2.assign(qs.size(), 0);
   acc.count.assign(qs.size(), 0);
+  acc.dist.assign(qs.size(), {});
   const bool collect = !opt.closed_loop && ast::gc::open() && semantics::state_gc::open();
   size_t threshold = lim.collect_min ? lim.collect_min : SIZE_MAX;
   auto young = [] { return ast::gc::young_count() + semantics::state_gc::young_count(); };
@@ -119,13 +129,22 @@ void worker(const domain::Domain& d, const std::vector<std::pair<Num, State>>& i
           belief::View<double> view(u, static_cast<belief::Belief<double>>(res.at.aux));
           e.set_belief(res.at.aux ? &view : nullptr);
           for (size_t q = 0; q < qs.size(); ++q) {
-            if (is_prob[q]) {
-              if (e.holds(qs[q].expr, res.at.s)) ++acc.hits[q];
-            } else {
-              double v = e.number_value(qs[q].expr, res.at.s).to_double();
-              acc.sum[q] += v;
-              acc.sum2[q] += v * v;
-              ++acc.count[q];
+            const QueryForm& f = forms[q];
+            if (f.cond && !e.holds(f.cond, res.at.s)) continue;
+            ++acc.count[q];
+            switch (f.kind) {
+              case QueryKind::Probability:
+                if (e.holds(f.expr, res.at.s)) ++acc.hits[q];
+                break;
+              case QueryKind::Distribution:
+                ++acc.dist[q][dist_value(e, f, res.at.s)];
+                break;
+              case QueryKind::Expectation: {
+                double v = e.number_value(f.expr, res.at.s).to_double();
+                acc.sum[q] += v;
+                acc.sum2[q] += v * v;
+                break;
+              }
             }
           }
           e.set_belief(nullptr);
@@ -133,12 +152,19 @@ void worker(const domain::Domain& d, const std::vector<std::pair<Num, State>>& i
         }
         if (res.kind == Resolution::Blocked) {
           ++acc.blocked;
+          if (lim.explain) {
+            belief::View<double> view(u, static_cast<belief::Belief<double>>(res.at.aux));
+            e.set_belief(res.at.aux ? &view : nullptr);
+            explain_blocked(e, res.at, 1.0, acc.explain);
+            e.set_belief(nullptr);
+          }
           break;
         }
         if (res.kind == Resolution::Jump) {
           ++acc.stats.transitions;
           if (lim.horizon && *lim.horizon < res.time) {
             ++acc.cut;
+            if (lim.explain) explain_cut(e, res.at, true, c.s->start, 1.0, acc.explain);
             break;
           }
           c = res.at;
@@ -147,6 +173,7 @@ void worker(const domain::Domain& d, const std::vector<std::pair<Num, State>>& i
         }
         if (lim.max_steps && steps >= *lim.max_steps) {
           ++acc.cut;
+          if (lim.explain) explain_cut(e, res.at, false, res.at.s->start, 1.0, acc.explain);
           break;
         }
         if (++same_time > 10000000) {
@@ -183,8 +210,8 @@ void worker(const domain::Domain& d, const std::vector<std::pair<Num, State>>& i
 Report project_sampled(const domain::Domain& d, const std::vector<std::pair<Num, State>>& init, T prog,
                        const Limits& lim, const std::vector<QuerySpec>& qs, const SampleOptions& opt) {
   auto t0 = std::chrono::steady_clock::now();
-  std::vector<bool> is_prob;
-  for (auto& q : qs) is_prob.push_back(check::is_formula(d, q.expr));
+  std::vector<QueryForm> forms;
+  for (auto& q : qs) forms.push_back(query_form(d, q.expr));
   std::atomic<uint64_t> next{0}, done{0};
   std::vector<Acc> accs(opt.threads);
   std::string error;
@@ -194,7 +221,7 @@ Report project_sampled(const domain::Domain& d, const std::vector<std::pair<Num,
   std::vector<std::thread> ths;
   const unsigned threads = static_cast<unsigned>(std::min<uint64_t>(opt.threads, opt.samples));  // no idle workers
   for (unsigned t = 1; t < threads; ++t)
-    ths.emplace_back([&, t] { worker(d, init, prog, lim, qs, is_prob, opt, next, accs[t], error, eloc, em, done, other); });
+    ths.emplace_back([&, t] { worker(d, init, prog, lim, qs, forms, opt, next, accs[t], error, eloc, em, done, other); });
   std::atomic<bool> finished{false};
   std::thread progress;
   if (opt.progress) {
@@ -212,7 +239,7 @@ Report project_sampled(const domain::Domain& d, const std::vector<std::pair<Num,
       if (shown) std::fprintf(stderr, "\r%60s\r", "");
     });
   }
-  worker(d, init, prog, lim, qs, is_prob, opt, next, accs[0], error, eloc, em, done, other);
+  worker(d, init, prog, lim, qs, forms, opt, next, accs[0], error, eloc, em, done, other);
   for (auto& th : ths) th.join();
   finished = true;
   if (progress.joinable()) progress.join();
@@ -223,6 +250,7 @@ Report project_sampled(const domain::Domain& d, const std::vector<std::pair<Num,
   all.sum.assign(qs.size(), 0);
   all.sum2.assign(qs.size(), 0);
   all.count.assign(qs.size(), 0);
+  all.dist.assign(qs.size(), {});
   for (auto& a : accs) {
     all.final += a.final;
     all.blocked += a.blocked;
@@ -238,7 +266,9 @@ Report project_sampled(const domain::Domain& d, const std::vector<std::pair<Num,
       all.sum[q] += a.sum[q];
       all.sum2[q] += a.sum2[q];
       all.count[q] += a.count[q];
+      for (auto& [v, c] : a.dist[q]) all.dist[q][v] += c;
     }
+    all.explain.add(a.explain);
   }
   Report r;
   double n = static_cast<double>(opt.samples);
@@ -247,21 +277,46 @@ Report project_sampled(const domain::Domain& d, const std::vector<std::pair<Num,
   r.cut = static_cast<double>(all.cut) / n;
   r.samples = opt.samples;
   r.seed = opt.seed;
+  if (lim.explain) r.explain = explanation_of(all.explain, n, false);
   for (size_t q = 0; q < qs.size(); ++q) {
+    const QueryForm& f = forms[q];
     QueryResult qr;
     qr.name = qs[q].name;
     qr.formula = ast::show(qs[q].expr);
-    qr.probability = is_prob[q];
-    if (is_prob[q]) {
-      qr.value = static_cast<double>(all.hits[q]) / n;
-      qr.interval = wilson(all.hits[q], opt.samples);
-    } else if (all.count[q] > 0) {
-      double m = all.sum[q] / static_cast<double>(all.count[q]);
-      double cnt = static_cast<double>(all.count[q]);
-      double var = cnt > 1 ? std::max(0.0, (all.sum2[q] - cnt * m * m) / (cnt - 1)) : 0.0;
-      double half = 1.959963984540054 * std::sqrt(var / cnt);
-      qr.value = m;
-      qr.interval = std::make_pair(m - half, m + half);
+    qr.probability = f.kind == QueryKind::Probability;
+    qr.distribution = f.kind == QueryKind::Distribution;
+    // As in exact projection: unconditioned probabilities and distributions
+    // are fractions of all runs, the rest fractions of the final runs where
+    // the condition holds.
+    uint64_t den = f.cond || f.kind == QueryKind::Expectation ? all.count[q] : opt.samples;
+    if (den == 0) {
+      qr.undefined = f.cond != nullptr;
+      r.queries.push_back(qr);
+      continue;
+    }
+    double dn = static_cast<double>(den);
+    switch (f.kind) {
+      case QueryKind::Probability:
+        qr.value = static_cast<double>(all.hits[q]) / dn;
+        qr.interval = wilson(all.hits[q], den);
+        break;
+      case QueryKind::Distribution:
+        for (auto& [v, c] : all.dist[q]) {
+          DistEntry de;
+          de.value = v;
+          de.p = static_cast<double>(c) / dn;
+          de.interval = wilson(c, den);
+          qr.values.push_back(de);
+        }
+        break;
+      case QueryKind::Expectation: {
+        double m = all.sum[q] / dn;
+        double var = den > 1 ? std::max(0.0, (all.sum2[q] - dn * m * m) / (dn - 1)) : 0.0;
+        double half = 1.959963984540054 * std::sqrt(var / dn);
+        qr.value = m;
+        qr.interval = std::make_pair(m - half, m + half);
+        break;
+      }
     }
     r.queries.push_back(qr);
   }

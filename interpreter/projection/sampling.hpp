@@ -26,9 +26,18 @@ struct SampleOptions {
 uint64_t clock_seed();
 // splitmix64: derives independent seeds.
 uint64_t mix_seed(uint64_t seed, uint64_t i);
+// A uniform number in [0, 1) from 53 random bits.
+double uniform01(std::mt19937_64& g);
 
 Report project_sampled(const domain::Domain& d, const std::vector<std::pair<Num, State>>& init, T prog,
                        const Limits& lim, const std::vector<QuerySpec>& qs, const SampleOptions& opt);
+
+// --traces K with --samples: the first K sampled runs, action by action.
+// Run i draws exactly as sample i of project_sampled does with `starts`
+// enumerated (the same generator, seeded by (seed, i), and the same draws),
+// so trace i is the i-th sampled run. Trace::p is the run's probability.
+std::vector<Trace> sampled_runs(Stepper& st, const std::vector<Start>& starts, const Limits& lim, size_t k,
+                                uint64_t seed, std::string& error, support::Loc& error_loc);
 
 // Wilson score interval (95%) for k successes in n trials.
 std::pair<double, double> wilson(uint64_t k, uint64_t n);

@@ -90,6 +90,9 @@ struct Limits {
   std::optional<Num> horizon;
   std::optional<uint64_t> max_steps;
   std::optional<uint64_t> max_configs;
+  // Keep the blocked and cut end configurations (Outcome::stuck_ends,
+  // cut_ends) for --explain.
+  bool explain = false;
   // Exact projection collects unused terms and states between time points
   // once this many young ones exist (then whenever their number doubles);
   // 0 turns collection off. Tests set it small to collect at every step.

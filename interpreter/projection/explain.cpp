@@ -1,0 +1,261 @@
+#include "projection/explain.hpp"
+
+#include <algorithm>
+#include <set>
+#include <tuple>
+
+#include "ast/printer.hpp"
+
+namespace pg::projection {
+
+using ast::Op;
+using semantics::Engine;
+using support::Rational;
+
+bool ExplainKey::operator<(const ExplainKey& o) const {
+  return std::tie(kind, loc.file, loc.line, loc.col, what, time) <
+         std::tie(o.kind, o.loc.file, o.loc.line, o.loc.col, o.what, o.time);
+}
+
+bool WhyKey::operator<(const WhyKey& o) const {
+  return std::tie(reg, process, status, detail) < std::tie(o.reg, o.process, o.status, o.detail);
+}
+
+template <class W>
+void ExplainSums<W>::add(const ExplainSums& o) {
+  for (auto& [k, w] : o.blocked) blocked[k] += w;
+  for (auto& [k, w] : o.cut) cut[k] += w;
+  for (auto& [k, w] : o.why) why[k] += w;
+}
+
+namespace {
+
+// A place where a thread of the program is: a primitive program (a test, an
+// action, ...) and what follows it in its sequences (a superset of what the
+// thread may still do).
+struct Leaf {
+  T prog;
+  std::vector<T> rest;
+};
+
+void leaves(Engine& e, T p, semantics::State s, std::vector<T>& rest, std::vector<Leaf>& out, int depth) {
+  if (depth > 10000) return;
+  switch (p->op) {
+    case Op::Nil:
+      return;
+    case Op::Cons:
+      if (e.final(p->arg(0), s)) {
+        leaves(e, p->arg(1), s, rest, out, depth + 1);
+      } else {
+        rest.push_back(p->arg(1));
+        leaves(e, p->arg(0), s, rest, out, depth + 1);
+        rest.pop_back();
+      }
+      return;
+    case Op::WithPol:
+    case Op::Conc:
+      for (int i = 0; i < 2; ++i)
+        if (!e.final(p->arg(i), s)) leaves(e, p->arg(i), s, rest, out, depth + 1);
+      return;
+    default:
+      out.push_back(Leaf{p, rest});
+      return;
+  }
+}
+
+bool in_stdlib(support::Loc l) {
+  return l.known() && support::sources().get(l.file).name.rfind("<stdlib>/", 0) == 0;
+}
+
+bool mentions_reg(T t, T id) {
+  if (t->op == Op::Reg && t->arity == 1 && (id == nullptr || t->arg(0) == id)) return true;
+  for (T a : t->args())
+    if (mentions_reg(a, id)) return true;
+  return false;
+}
+
+// The kernel waiting for a fork request: not where a run is stuck.
+bool kernel_idle(const Leaf& l) {
+  return l.prog->op == Op::Test && in_stdlib(ast::loc_of(l.prog)) &&
+         mentions_reg(l.prog, ast::atom(ast::names().fork));
+}
+
+// The ground register names a formula tests: reg(Id) with Id an atom.
+void regs_of(T t, std::vector<T>& out) {
+  if (t->op == Op::Reg && t->arity == 1 && t->arg(0)->is_atom()) {
+    if (std::find(out.begin(), out.end(), t->arg(0)) == out.end()) out.push_back(t->arg(0));
+    return;
+  }
+  for (T a : t->args()) regs_of(a, out);
+}
+
+// Whether program p (through the procedures it calls) contains reply(Id, _).
+bool can_reply(const domain::Domain& d, T p, T id, std::set<uint64_t>& seen) {
+  if (p->op == Op::Reply && p->arity == 2 && (p->arg(0) == id || p->arg(0)->is_var())) return true;
+  if ((p->is_atom() || p->is_compound()) && p->op == Op::User) {
+    if (const auto* pd = d.proc(p->name, p->arity))
+      if (seen.insert(domain::sig(pd->name, pd->arity)).second && can_reply(d, pd->body, id, seen)) return true;
+  }
+  for (T a : p->args())
+    if (can_reply(d, a, id, seen)) return true;
+  return false;
+}
+
+bool thread_can_reply(const domain::Domain& d, const Leaf& l, T id) {
+  std::set<uint64_t> seen;
+  if (can_reply(d, l.prog, id, seen)) return true;
+  for (T r : l.rest)
+    if (can_reply(d, r, id, seen)) return true;
+  return false;
+}
+
+std::string where(T t) {
+  support::Loc l = ast::loc_of(t);
+  if (!l.known()) return "'" + ast::show(t) + "'";
+  return "'" + ast::show(t) + "' (" + support::sources().get(l.file).name + ":" + std::to_string(l.line) + ":" +
+         std::to_string(l.col) + ")";
+}
+
+}  // namespace
+
+template <class W>
+void explain_blocked(Engine& e, const Config& c, const W& w, ExplainSums<W>& out) {
+  const domain::Domain& d = e.domain();
+  std::vector<Leaf> ls;
+  std::vector<T> rest;
+  try {
+    leaves(e, c.prog, c.s, rest, ls, 0);
+  } catch (const semantics::RuntimeError&) {
+    ls.clear();
+  }
+  std::vector<Leaf> active;
+  for (auto& l : ls)
+    if (!kernel_idle(l)) active.push_back(l);
+  if (active.empty()) {  // nothing found to blame: name the remaining program
+    out.blocked[ExplainKey{"other", ast::show(c.prog), ast::loc_of(c.prog), ""}] += w;
+    return;
+  }
+  for (size_t i = 0; i < active.size(); ++i) {
+    T p = active[i].prog;
+    ExplainKey k{"other", ast::show(p), ast::loc_of(p), ""};
+    try {
+      if (p->op == Op::Test) {
+        if (e.holds(p->arg(0), c.s)) continue;  // not what waits
+        k.kind = "test";
+      } else if (e.is_action(p)) {
+        if (e.poss(e.ground_action(p, c.s), c.s)) continue;
+        k.kind = "action";
+      }
+    } catch (const semantics::RuntimeError&) {
+    }
+    out.blocked[k] += w;
+    if (k.kind != "test") continue;
+    std::vector<T> ids;
+    regs_of(p->arg(0), ids);
+    for (T id : ids) {
+      std::string reg = ast::show(id);
+      std::vector<std::string> cands;
+      for (auto& pr : d.processes) {
+        std::set<uint64_t> seen;
+        if (can_reply(d, pr.model, id, seen)) cands.push_back(ast::show(pr.name));
+      }
+      if (cands.empty()) {
+        out.why[{k, WhyKey{reg, "", "no process replies", "no process model executes reply(" + reg + ", _)"}}] += w;
+        continue;
+      }
+      // A running thread that could still reply, but waits forever itself.
+      const Leaf* runner = nullptr;
+      for (size_t j = 0; j < active.size() && !runner; ++j)
+        if (j != i && thread_can_reply(d, active[j], id)) runner = &active[j];
+      if (runner) {
+        std::string names;
+        for (size_t j = 0; j < cands.size(); ++j) names += (j ? " or " : "") + cands[j];
+        out.why[{k, WhyKey{reg, names, "never replies",
+                           "it is running but waits forever at " + where(runner->prog) + " before reply(" + reg +
+                               ", _)"}}] += w;
+        continue;
+      }
+      for (auto& cn : cands)
+        out.why[{k, WhyKey{reg, cn, "not running",
+                           "it was never started (send(fork, " + cn + ")) or it ended without a reply to '" + reg +
+                               "' that is still in the register"}}] += w;
+    }
+  }
+}
+
+template <class W>
+void explain_cut(Engine& e, const Config& c, bool horizon, const Num& time, const W& w, ExplainSums<W>& out) {
+  std::vector<Leaf> ls;
+  std::vector<T> rest;
+  try {
+    leaves(e, c.prog, c.s, rest, ls, 0);
+  } catch (const semantics::RuntimeError&) {
+    ls.clear();
+  }
+  std::string kind = horizon ? "horizon" : "max-steps";
+  bool any = false;
+  for (auto& l : ls) {
+    if (kernel_idle(l)) continue;
+    any = true;
+    out.cut[ExplainKey{kind, ast::show(l.prog), ast::loc_of(l.prog), time.to_string()}] += w;
+  }
+  if (!any) out.cut[ExplainKey{kind, ast::show(c.prog), ast::loc_of(c.prog), time.to_string()}] += w;
+}
+
+namespace {
+
+template <class W>
+bool mass_first(const W& a, const W& b) {
+  return a > b;
+}
+
+bool loc_less(const support::Loc& a, const support::Loc& b) {
+  return std::tie(a.file, a.line, a.col) < std::tie(b.file, b.line, b.col);
+}
+
+}  // namespace
+
+template <class W>
+Explanation explanation_of(const ExplainSums<W>& s, const W& total, bool exact) {
+  Explanation r;
+  auto build = [&](const std::map<ExplainKey, W>& m, std::vector<ExplainEntry>& outv) {
+    std::vector<std::pair<ExplainKey, W>> v(m.begin(), m.end());
+    std::stable_sort(v.begin(), v.end(), [](auto& a, auto& b) {
+      if (a.second != b.second) return mass_first(a.second, b.second);
+      if (loc_less(a.first.loc, b.first.loc) || loc_less(b.first.loc, a.first.loc)) return loc_less(a.first.loc, b.first.loc);
+      return a.first < b.first;
+    });
+    for (auto& [k, w] : v) {
+      ExplainEntry en;
+      en.key = k;
+      W p = w / total;
+      en.mass = support::to_double(p);
+      if (exact) en.exact = support::exact_text(p);
+      for (auto it = s.why.lower_bound({k, WhyKey{}}); it != s.why.end() && !(k < it->first.first) &&
+                                                        !(it->first.first < k);
+           ++it) {
+        WhyReport wr;
+        wr.key = it->first.second;
+        W q = it->second / total;
+        wr.mass = support::to_double(q);
+        if (exact) wr.exact = support::exact_text(q);
+        en.why.push_back(wr);
+      }
+      outv.push_back(std::move(en));
+    }
+  };
+  build(s.blocked, r.blocked);
+  build(s.cut, r.cut);
+  return r;
+}
+
+template struct ExplainSums<double>;
+template struct ExplainSums<Rational>;
+template void explain_blocked<double>(Engine&, const Config&, const double&, ExplainSums<double>&);
+template void explain_blocked<Rational>(Engine&, const Config&, const Rational&, ExplainSums<Rational>&);
+template void explain_cut<double>(Engine&, const Config&, bool, const Num&, const double&, ExplainSums<double>&);
+template void explain_cut<Rational>(Engine&, const Config&, bool, const Num&, const Rational&, ExplainSums<Rational>&);
+template Explanation explanation_of<double>(const ExplainSums<double>&, const double&, bool);
+template Explanation explanation_of<Rational>(const ExplainSums<Rational>&, const Rational&, bool);
+
+}  // namespace pg::projection
