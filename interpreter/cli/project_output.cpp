@@ -131,7 +131,7 @@ void print_grid(const std::vector<std::vector<std::string>>& rows) {
     }
   for (auto& r : rows) {
     std::string line = " ";
-    for (size_t i = 0; i < r.size(); ++i) line += " " + (i + 1 < r.size() ? fmt::format("{:<{}}", r[i], w[i]) : r[i]);
+    for (size_t i = 0; i < r.size(); ++i) line += (i ? "  " : " ") + (i + 1 < r.size() ? fmt::format("{:<{}}", r[i], w[i]) : r[i]);
     std::cout << line << "\n";
   }
 }

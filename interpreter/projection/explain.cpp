@@ -109,8 +109,44 @@ bool thread_can_reply(const domain::Domain& d, const Leaf& l, T id) {
   return false;
 }
 
-std::string where(T t) {
-  support::Loc l = ast::loc_of(t);
+// Where `t` is written: its occurrence in a procedure body (the main
+// program's procedures are not known here, so the first in file order), or
+// where the term was first read. A location belongs to an occurrence, and
+// hash-consing keeps one node for equal terms, so the first reading may be
+// a declaration (action(open)) rather than the program that runs it.
+bool find_in(const syntax::SynTerm& s, T t, support::Loc& out, int depth) {
+  if (depth > 200) return false;
+  support::Diagnostics scratch;
+  if (domain::lower(s, scratch) == t) {
+    out = s.loc;
+    return true;
+  }
+  for (auto& a : s.args)
+    if (find_in(a, t, out, depth + 1)) return true;
+  return false;
+}
+
+support::Loc occurrence_of(const domain::Domain& d, T t) {
+  std::vector<const domain::ProcDecl*> ps;
+  for (auto& [k, p] : d.procs)
+    if (p.syn && !p.from_stdlib && p.syn->args.size() == 2) ps.push_back(&p);
+  std::sort(ps.begin(), ps.end(), [](auto* a, auto* b) {
+    return std::tie(a->loc.file, a->loc.line, a->loc.col) < std::tie(b->loc.file, b->loc.line, b->loc.col);
+  });
+  support::Loc l;
+  for (auto* p : ps)
+    if (find_in(p->syn->args[1], t, l, 0)) return l;
+  return ast::loc_of(t);
+}
+
+support::Loc occurrence(const domain::Domain& d, T t, std::map<T, support::Loc>& cache) {
+  auto it = cache.find(t);
+  if (it != cache.end()) return it->second;
+  return cache[t] = occurrence_of(d, t);
+}
+
+std::string where(const domain::Domain& d, T t, std::map<T, support::Loc>& cache) {
+  support::Loc l = occurrence(d, t, cache);
   if (!l.known()) return "'" + ast::show(t) + "'";
   return "'" + ast::show(t) + "' (" + support::sources().get(l.file).name + ":" + std::to_string(l.line) + ":" +
          std::to_string(l.col) + ")";
@@ -132,12 +168,12 @@ void explain_blocked(Engine& e, const Config& c, const W& w, ExplainSums<W>& out
   for (auto& l : ls)
     if (!kernel_idle(l)) active.push_back(l);
   if (active.empty()) {  // nothing found to blame: name the remaining program
-    out.blocked[ExplainKey{"other", ast::show(c.prog), ast::loc_of(c.prog), ""}] += w;
+    out.blocked[ExplainKey{"other", ast::show(c.prog), occurrence(d, c.prog, out.locs), ""}] += w;
     return;
   }
   for (size_t i = 0; i < active.size(); ++i) {
     T p = active[i].prog;
-    ExplainKey k{"other", ast::show(p), ast::loc_of(p), ""};
+    ExplainKey k{"other", ast::show(p), occurrence(d, p, out.locs), ""};
     try {
       if (p->op == Op::Test) {
         if (e.holds(p->arg(0), c.s)) continue;  // not what waits
@@ -171,7 +207,7 @@ void explain_blocked(Engine& e, const Config& c, const W& w, ExplainSums<W>& out
         std::string names;
         for (size_t j = 0; j < cands.size(); ++j) names += (j ? " or " : "") + cands[j];
         out.why[{k, WhyKey{reg, names, "never replies",
-                           "it is running but waits forever at " + where(runner->prog) + " before reply(" + reg +
+                           "it is running but waits forever at " + where(d, runner->prog, out.locs) + " before reply(" + reg +
                                ", _)"}}] += w;
         continue;
       }
@@ -197,9 +233,9 @@ void explain_cut(Engine& e, const Config& c, bool horizon, const Num& time, cons
   for (auto& l : ls) {
     if (kernel_idle(l)) continue;
     any = true;
-    out.cut[ExplainKey{kind, ast::show(l.prog), ast::loc_of(l.prog), time.to_string()}] += w;
+    out.cut[ExplainKey{kind, ast::show(l.prog), occurrence(e.domain(), l.prog, out.locs), time.to_string()}] += w;
   }
-  if (!any) out.cut[ExplainKey{kind, ast::show(c.prog), ast::loc_of(c.prog), time.to_string()}] += w;
+  if (!any) out.cut[ExplainKey{kind, ast::show(c.prog), occurrence(e.domain(), c.prog, out.locs), time.to_string()}] += w;
 }
 
 namespace {

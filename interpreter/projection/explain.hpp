@@ -36,6 +36,7 @@ template <class W>
 struct ExplainSums {
   std::map<ExplainKey, W> blocked, cut;
   std::map<std::pair<ExplainKey, WhyKey>, W> why;
+  std::map<T, support::Loc> locs;  // where each leaf is written (a cache; not part of the sums)
   void add(const ExplainSums& o);
 };
 
