@@ -49,8 +49,8 @@ std::string domain_of(const Domain& d, const std::string& c) {
 }
 
 // An override must have the default's type: a number for a number, a
-// constant of the same domain (or any constant when the default is in none).
-void check_override(const Domain& d, const ParamDecl& p, const SynTerm& ov, support::Diagnostics& diags) {
+// constant for a constant (its domain is checked after loading).
+void check_override(const ParamDecl& p, const SynTerm& ov, support::Diagnostics& diags) {
   bool swept = ov.loc.known() && support::sources().get(ov.loc.file).name == "<sweep>";
   std::string where = (swept ? "--sweep " : "--set ") + p.name + "=" + param_text(ov);
   if (!valid_value(ov)) {
@@ -64,7 +64,15 @@ void check_override(const Domain& d, const ParamDecl& p, const SynTerm& ov, supp
                             (num ? "the constant '" + param_text(ov) + "'" : "a number"));
     return;
   }
-  if (num) return;
+}
+
+// After loading (the domains are known): a constant override must belong to
+// the domain of the default.
+void check_domain_of(const Domain& d, const ParamDecl& p, support::Diagnostics& diags) {
+  const SynTerm& ov = p.value;
+  if (!p.overridden || param_is_number(p.default_value)) return;
+  bool swept = ov.loc.known() && support::sources().get(ov.loc.file).name == "<sweep>";
+  std::string where = (swept ? "--sweep " : "--set ") + p.name + "=" + param_text(ov);
   std::string dom = domain_of(d, p.default_value.name);
   if (!dom.empty() && domain_of(d, ov.name) != dom)
     diags.error(ov.loc, where + ": parameter '" + p.name + "' takes a value of " +
@@ -114,7 +122,7 @@ void apply_params(Domain& d, std::vector<SynTerm>& clauses, support::Diagnostics
     auto ov = d.param_overrides.find(name);
     if (ov != d.param_overrides.end()) {
       size_t before = diags.error_count();
-      check_override(d, p, ov->second, diags);
+      check_override(p, ov->second, diags);
       if (diags.error_count() == before) {
         p.value = ov->second;
         p.overridden = true;
@@ -161,6 +169,7 @@ void check_params(const Domain& d, support::Diagnostics& diags) {
                                          : "; did you mean '" + near + "'?"));
   }
   for (auto& [n, p] : d.params) {
+    check_domain_of(d, p, diags);
     ast::Sym s = ast::sym(n);
     std::string clash = d.fluent(s, 0) ? "fluent" : d.action(s, 0) || d.is_builtin_action(s, 0) ? "action"
                         : d.proc(s, 0)                                                       ? "procedure"
