@@ -59,11 +59,23 @@ std::string text(const SynTerm& t) {
   return "";
 }
 
+// A number written as a literal or as arithmetic on literals (1 - 0.3, which
+// is what `1 - prior` becomes with a param).
 std::optional<support::Num> const_number(const SynTerm& t) {
   if (t.kind == SynKind::Number) return support::Num::parse(t.name);
-  if (is_op(t, "-", 1) && t.args[0].kind == SynKind::Number) {
-    auto n = support::Num::parse(t.args[0].name);
+  if (is_op(t, "-", 1)) {
+    auto n = const_number(t.args[0]);
     if (n) return -*n;
+    return std::nullopt;
+  }
+  if (t.kind == SynKind::Compound && t.args.size() == 2 && (t.name == "+" || t.name == "-" || t.name == "*" || t.name == "/")) {
+    auto a = const_number(t.args[0]), b = const_number(t.args[1]);
+    if (!a || !b) return std::nullopt;
+    if (t.name == "+") return *a + *b;
+    if (t.name == "-") return *a - *b;
+    if (t.name == "*") return *a * *b;
+    if (b->is_zero()) return std::nullopt;
+    return *a / *b;
   }
   return std::nullopt;
 }
@@ -681,6 +693,9 @@ bool is_formula(const Domain& d, T t) {
 }
 
 void check_domain(const Domain& d, support::Diagnostics& diags, const CheckOptions& opt) {
+  size_t before = diags.error_count();
+  domain::check_params(d, diags);
+  if (diags.error_count() > before) return;  // a bad --set: its consequences are not worth reporting
   Checker c{d, diags, false, "", {}};
   for (auto& cl : d.clauses) {
     if (cl->loc.known() && support::sources().get(cl->loc.file).name.rfind("<stdlib>/", 0) == 0) continue;

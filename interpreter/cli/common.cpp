@@ -36,9 +36,6 @@ bool load_and_check(const std::string& file, const std::string& main, check::Che
     print_diags(diags);
     return false;
   }
-  size_t before = diags.error_count();
-  domain::check_params(d, diags);
-  if (diags.error_count() > before) return true;  // a bad --set: its consequences are not worth reporting
   check::CheckOptions co;
   co.main = main;
   co.require_main = true;

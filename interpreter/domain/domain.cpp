@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "ast/printer.hpp"
+#include "ast/subst.hpp"
 #include "grammar/parser.hpp"
 
 namespace pg {
@@ -269,6 +270,8 @@ struct Loader {
       T v = t->arg(1);
       if (v->op == Op::Cons && ast::list_elems(v, elems) && !elems.empty() && elems[0]->op == Op::Colon) {
         for (T e : elems) {
+          // A weight may be arithmetic on numbers (1 - prior, with a param).
+          if (e->op == Op::Colon) e = ast::compound(e->name, {ast::fold(e->arg(0)), e->arg(1)});
           if (e->op != Op::Colon || !e->arg(0)->is_num()) {
             diags.error(ast::loc_of(e).known() ? ast::loc_of(e) : loc,
                         "initial distribution entries must be 'Weight : Value', got '" + ast::show(e) + "'");
