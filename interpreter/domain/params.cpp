@@ -142,7 +142,8 @@ void apply_params(Domain& d, std::vector<SynTerm>& clauses, support::Diagnostics
 
 std::string closest_name(const std::string& name, const std::vector<std::string>& names) {
   std::string best;
-  size_t best_d = std::max<size_t>(1, name.size() / 3) + 1;
+  // At most a third of the name's length away, and at least 1 (2 from 4 letters on).
+  size_t best_d = std::max<size_t>(name.size() >= 4 ? 2 : 1, name.size() / 3) + 1;
   for (auto& n : names) {
     std::vector<size_t> prev(n.size() + 1), cur(n.size() + 1);
     for (size_t j = 0; j <= n.size(); ++j) prev[j] = j;
