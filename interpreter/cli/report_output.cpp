@@ -129,7 +129,9 @@ std::string dist_table(const projection::QueryResult& q, bool exact, const std::
     double p = std::clamp(q.values[i].p, 0.0, 1.0);
     size_t bar = static_cast<size_t>(std::lround(p * 40));
     if (bar == 0 && p > 0) bar = 1;
-    out += fmt::format("{}{:>{}}  {:<{}}  {}\n", indent, vals[i], wv, ps[i], wp, std::string(bar, '#'));
+    // Numbers right-aligned, constants left-aligned.
+    std::string v = q.values[i].value.is_num ? fmt::format("{:>{}}", vals[i], wv) : fmt::format("{:<{}}", vals[i], wv);
+    out += fmt::format("{}{}  {:<{}}  {}\n", indent, v, ps[i], wp, std::string(bar, '#'));
   }
   return out;
 }
