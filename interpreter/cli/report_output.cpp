@@ -152,7 +152,9 @@ void print_text(const Report& r, const std::string& file, size_t nstarts, bool e
       const char* kind = q.distribution ? "distribution" : q.probability ? "probability" : "expectation";
       if (q.distribution) {
         std::cout << fmt::format("  {:<{}}  {:<{}}  {}{}\n", q.name, w, q.formula, wf, kind,
-                                 q.undefined ? "  none (the condition has probability 0)" : "");
+                                 q.undefined          ? "  none (the condition has probability 0)"
+                                 : q.values.empty() ? "  none (no final run)"
+                                                      : "");
         std::cout << dist_table(q, exact, "    ");
         continue;
       }

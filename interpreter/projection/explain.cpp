@@ -171,6 +171,12 @@ void explain_blocked(Engine& e, const Config& c, const W& w, ExplainSums<W>& out
     out.blocked[ExplainKey{"other", ast::show(c.prog), occurrence(d, c.prog, out.locs), ""}] += w;
     return;
   }
+  // A run counts once per line, even when two components wait at equal terms.
+  std::set<ExplainKey> seen_keys;
+  std::set<std::pair<ExplainKey, WhyKey>> seen_why;
+  auto add_why = [&](const ExplainKey& k, WhyKey y) {
+    if (seen_why.insert({k, y}).second) out.why[{k, std::move(y)}] += w;
+  };
   for (size_t i = 0; i < active.size(); ++i) {
     T p = active[i].prog;
     ExplainKey k{"other", ast::show(p), occurrence(d, p, out.locs), ""};
@@ -184,6 +190,7 @@ void explain_blocked(Engine& e, const Config& c, const W& w, ExplainSums<W>& out
       }
     } catch (const semantics::RuntimeError&) {
     }
+    if (!seen_keys.insert(k).second) continue;
     out.blocked[k] += w;
     if (k.kind != "test") continue;
     std::vector<T> ids;
@@ -196,7 +203,7 @@ void explain_blocked(Engine& e, const Config& c, const W& w, ExplainSums<W>& out
         if (can_reply(d, pr.model, id, seen)) cands.push_back(ast::show(pr.name));
       }
       if (cands.empty()) {
-        out.why[{k, WhyKey{reg, "", "no process replies", "no process model executes reply(" + reg + ", _)"}}] += w;
+        add_why(k, WhyKey{reg, "", "no process replies", "no process model executes reply(" + reg + ", _)"});
         continue;
       }
       // A running thread that could still reply, but waits forever itself.
@@ -206,15 +213,15 @@ void explain_blocked(Engine& e, const Config& c, const W& w, ExplainSums<W>& out
       if (runner) {
         std::string names;
         for (size_t j = 0; j < cands.size(); ++j) names += (j ? " or " : "") + cands[j];
-        out.why[{k, WhyKey{reg, names, "never replies",
-                           "it is running but waits forever at " + where(d, runner->prog, out.locs) + " before reply(" + reg +
-                               ", _)"}}] += w;
+        add_why(k, WhyKey{reg, names, "never replies",
+                          "it is running but waits forever at " + where(d, runner->prog, out.locs) + " before reply(" +
+                              reg + ", _)"});
         continue;
       }
       for (auto& cn : cands)
-        out.why[{k, WhyKey{reg, cn, "not running",
-                           "it was never started (send(fork, " + cn + ")) or it ended without a reply to '" + reg +
-                               "' that is still in the register"}}] += w;
+        add_why(k, WhyKey{reg, cn, "not running",
+                          "it was never started (send(fork, " + cn + ")) or it ended without a reply to '" + reg +
+                              "' that is still in the register"});
     }
   }
 }
@@ -230,10 +237,12 @@ void explain_cut(Engine& e, const Config& c, bool horizon, const Num& time, cons
   }
   std::string kind = horizon ? "horizon" : "max-steps";
   bool any = false;
+  std::set<ExplainKey> seen;  // a run counts once per line
   for (auto& l : ls) {
     if (kernel_idle(l)) continue;
     any = true;
-    out.cut[ExplainKey{kind, ast::show(l.prog), occurrence(e.domain(), l.prog, out.locs), time.to_string()}] += w;
+    ExplainKey k{kind, ast::show(l.prog), occurrence(e.domain(), l.prog, out.locs), time.to_string()};
+    if (seen.insert(k).second) out.cut[k] += w;
   }
   if (!any) out.cut[ExplainKey{kind, ast::show(c.prog), occurrence(e.domain(), c.prog, out.locs), time.to_string()}] += w;
 }
