@@ -105,7 +105,7 @@ int cmd_project(const std::vector<std::string>& args) {
       ("query", po::value<std::vector<std::string>>(), "a query/2 name, a formula (probability), a numeric expression (expected value), dist(E) or given(Q, G); repeatable; default: every query/2 clause")
       ("horizon", po::value<std::string>(), "cut runs whose clock would pass T")
       ("max-steps", po::value<uint64_t>(), "cut runs longer than N transitions")
-      ("exact", "exact rational arithmetic; probabilities also printed as fractions")
+      ("exact", "exact rational arithmetic of unbounded size (numbers and probabilities); fractions printed too")
       ("samples", po::value<uint64_t>(), "Monte Carlo projection with N sampled runs (95% intervals; not with --exact)")
       ("seed", po::value<uint64_t>(), "random seed for --samples (default: from the clock; always printed)")
       ("threads", po::value<unsigned>()->default_value(1), "worker threads, 1 to 256: for --samples, or for exact projection one initial situation per task (same result for any K)")
@@ -128,11 +128,13 @@ int cmd_project(const std::vector<std::string>& args) {
   if (format != "text" && format != "json") return usage_error("project", "--format must be text or json");
   ProjectOptions po;
   po.exact = vm.count("exact") > 0;
+  support::set_exact_arithmetic(po.exact);
   po.no_merge = vm.count("no-merge") > 0;
   projection::Limits& lim = po.lim;
   if (vm.count("horizon")) {
-    auto h = support::Num::parse(vm["horizon"].as<std::string>());
-    if (!h) return usage_error("project", "--horizon needs a non-negative number, got '" + vm["horizon"].as<std::string>() + "'");
+    std::string why;
+    auto h = support::Num::parse(vm["horizon"].as<std::string>(), &why);
+    if (!h) return usage_error("project", "--horizon needs a non-negative number: " + quote_number(vm["horizon"].as<std::string>()) + " " + why);
     lim.horizon = *h;
   }
   if (vm.count("max-steps")) lim.max_steps = vm["max-steps"].as<uint64_t>();

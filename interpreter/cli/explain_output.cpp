@@ -1,4 +1,5 @@
 #include "cli/explain_output.hpp"
+#include "cli/json_number.hpp"
 
 #include <fmt/format.h>
 
@@ -22,7 +23,7 @@ nlohmann::ordered_json time_json(const std::string& t) {
                                         : std::strtod(t.substr(0, slash).c_str(), nullptr) /
                                               std::strtod(t.substr(slash + 1).c_str(), nullptr);
   if (v == static_cast<double>(static_cast<int64_t>(v)) && v > -9e15 && v < 9e15) return static_cast<int64_t>(v);
-  return support::json_round(v);
+  return json_number(v);
 }
 
 void put_loc(nlohmann::ordered_json& j, const support::Loc& l) {
@@ -47,7 +48,7 @@ nlohmann::ordered_json explain_json(const projection::Explanation& x, bool exact
     b["kind"] = e.key.kind;
     b["what"] = e.key.what;
     put_loc(b, e.key.loc);
-    b["mass"] = support::json_round(e.mass);
+    b["mass"] = json_number(e.mass);
     if (exact) b["exact"] = e.exact;
     nlohmann::ordered_json why = nlohmann::ordered_json::array();
     for (auto& w : e.why) {
@@ -56,7 +57,7 @@ nlohmann::ordered_json explain_json(const projection::Explanation& x, bool exact
       y["process"] = w.key.process.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(w.key.process);
       y["status"] = w.key.status;
       y["detail"] = w.key.detail;
-      y["mass"] = support::json_round(w.mass);
+      y["mass"] = json_number(w.mass);
       if (exact) y["exact"] = w.exact;
       why.push_back(y);
     }
@@ -69,7 +70,7 @@ nlohmann::ordered_json explain_json(const projection::Explanation& x, bool exact
     c["what"] = e.key.what;
     put_loc(c, e.key.loc);
     c["time"] = time_json(e.key.time);
-    c["mass"] = support::json_round(e.mass);
+    c["mass"] = json_number(e.mass);
     if (exact) c["exact"] = e.exact;
     cut.push_back(c);
   }

@@ -7,6 +7,7 @@
 
 #include "ast/printer.hpp"
 #include "cli/explain_output.hpp"
+#include "cli/json_number.hpp"
 #include "cli/report_output.hpp"
 #include "support/format.hpp"
 
@@ -41,7 +42,7 @@ nlohmann::ordered_json traces_json(const ProjectResult& r, bool exact) {
   for (auto& to : r.traces) {
     auto& t = to.trace;
     nlohmann::ordered_json x;
-    x["probability"] = support::json_round(t.p);
+    x["probability"] = json_number(t.p);
     if (exact) x["exact"] = t.exact;
     x["status"] = t.status;
     x["initial"] = t.start_index + 1;
@@ -50,9 +51,7 @@ nlohmann::ordered_json traces_json(const ProjectResult& r, bool exact) {
     x["initial_values"] = iv;
     nlohmann::ordered_json steps = nlohmann::ordered_json::array();
     for (auto& s : t.steps) {
-      nlohmann::ordered_json tj = s.time.exact() && s.time.is_integer() ? nlohmann::ordered_json(s.time.num())
-                                                                       : nlohmann::ordered_json(support::json_round(s.time.to_double()));
-      steps.push_back({{"t", tj}, {"action", ast::show(s.action)}});
+      steps.push_back({{"t", json_number(s.time)}, {"action", ast::show(s.action)}});
     }
     x["actions"] = steps;
     arr.push_back(x);

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/explain_output.hpp"
+#include "cli/json_number.hpp"
 #include "support/format.hpp"
 
 namespace pg::cli {
@@ -37,10 +38,7 @@ nlohmann::ordered_json stats_json(const projection::Stats& s, bool full) {
 }  // namespace
 
 nlohmann::ordered_json dist_value_json(const projection::DistValue& v) {
-  if (v.is_num) {
-    if (v.num.exact() && v.num.is_integer()) return v.num.num();
-    return support::json_round(v.num.to_double());
-  }
+  if (v.is_num) return json_number(v.num);
   if (v.text == "true") return true;
   if (v.text == "false") return false;
   return v.text;
@@ -62,20 +60,20 @@ nlohmann::ordered_json query_json(const projection::QueryResult& q, bool exact) 
       v["value"] = dist_value_json(e.value);
       if (exact && e.value.is_num && !e.value.num.is_integer() && e.value.num.exact())
         v["value_exact"] = e.value.num.fraction();
-      v["p"] = support::json_round(e.p);
+      v["p"] = json_number(e.p);
       if (exact) v["exact"] = e.exact;
-      if (e.interval) v["interval"] = {support::json_round(e.interval->first), support::json_round(e.interval->second)};
+      if (e.interval) v["interval"] = {json_number(e.interval->first), json_number(e.interval->second)};
       vs.push_back(v);
     }
     x["values"] = vs;
     return x;
   }
   if (q.value)
-    x["value"] = support::json_round(*q.value);
+    x["value"] = json_number(*q.value);
   else
     x["value"] = nullptr;
   if (exact) x["exact"] = q.value ? nlohmann::ordered_json(q.exact) : nlohmann::ordered_json(nullptr);
-  if (q.interval) x["interval"] = {support::json_round(q.interval->first), support::json_round(q.interval->second)};
+  if (q.interval) x["interval"] = {json_number(q.interval->first), json_number(q.interval->second)};
   return x;
 }
 
@@ -86,9 +84,9 @@ void print_json(const Report& r, bool exact, bool full_stats, const nlohmann::or
 nlohmann::ordered_json report_json(const Report& r, bool exact, bool full_stats, const nlohmann::ordered_json* traces) {
   nlohmann::ordered_json j;
   j["program"] = r.program;
-  j["final"] = support::json_round(r.final);
-  j["blocked"] = support::json_round(r.blocked);
-  j["cut"] = support::json_round(r.cut);
+  j["final"] = json_number(r.final);
+  j["blocked"] = json_number(r.blocked);
+  j["cut"] = json_number(r.cut);
   if (exact) {
     j["final_exact"] = r.final_exact;
     j["blocked_exact"] = r.blocked_exact;
