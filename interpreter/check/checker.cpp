@@ -59,11 +59,23 @@ std::string text(const SynTerm& t) {
   return "";
 }
 
+// A number written as a literal or as arithmetic on literals (1 - 0.3, which
+// is what `1 - prior` becomes with a param).
 std::optional<support::Num> const_number(const SynTerm& t) {
   if (t.kind == SynKind::Number) return support::Num::parse(t.name);
-  if (is_op(t, "-", 1) && t.args[0].kind == SynKind::Number) {
-    auto n = support::Num::parse(t.args[0].name);
+  if (is_op(t, "-", 1)) {
+    auto n = const_number(t.args[0]);
     if (n) return -*n;
+    return std::nullopt;
+  }
+  if (t.kind == SynKind::Compound && t.args.size() == 2 && (t.name == "+" || t.name == "-" || t.name == "*" || t.name == "/")) {
+    auto a = const_number(t.args[0]), b = const_number(t.args[1]);
+    if (!a || !b) return std::nullopt;
+    if (t.name == "+") return *a + *b;
+    if (t.name == "-") return *a - *b;
+    if (t.name == "*") return *a * *b;
+    if (b->is_zero()) return std::nullopt;
+    return *a / *b;
   }
   return std::nullopt;
 }
@@ -149,6 +161,20 @@ struct Checker {
       return;
     }
     for (auto& a : t.args) value(a, sc);  // a constructor term
+  }
+
+  // A query: given(Q, G) (G a formula), dist(E), a formula or a value.
+  void query(const SynTerm& e) {
+    if (is_op(e, "given", 2)) {
+      query(e.args[0]);
+      formula(e.args[1], {});
+    } else if (is_op(e, "dist", 1)) {
+      query(e.args[0]);
+    } else if (is_formula_syn(e) || (fluent_of(e) && (fluent_of(e)->type == FluentType::Bool))) {
+      formula(e, {});
+    } else {
+      value(e, {});
+    }
   }
 
   bool is_formula_syn(const SynTerm& t) {
@@ -568,11 +594,7 @@ struct Checker {
     } else if (n == "process" && ar == 2) {
       program(c.args[1], {});
     } else if (n == "query" && ar == 2) {
-      const SynTerm& e = c.args[1];
-      if (is_formula_syn(e) || (fluent_of(e) && (fluent_of(e)->type == FluentType::Bool)))
-        formula(e, {});
-      else
-        value(e, {});
+      query(c.args[1]);
     } else if (n == "observable" && ar == 1) {
       const SynTerm& f = c.args[0];
       if ((f.kind == SynKind::Atom || f.kind == SynKind::Compound) && !fluent_of(f) && !fluent_other_arity(f.name, 999))
@@ -671,6 +693,9 @@ bool is_formula(const Domain& d, T t) {
 }
 
 void check_domain(const Domain& d, support::Diagnostics& diags, const CheckOptions& opt) {
+  size_t before = diags.error_count();
+  domain::check_params(d, diags);
+  if (diags.error_count() > before) return;  // a bad --set: its consequences are not worth reporting
   Checker c{d, diags, false, "", {}};
   for (auto& cl : d.clauses) {
     if (cl->loc.known() && support::sources().get(cl->loc.file).name.rfind("<stdlib>/", 0) == 0) continue;
@@ -700,6 +725,11 @@ void check_expression(const Domain& d, const SynTerm& t, support::Diagnostics& d
     c.formula(t, {});
   else
     c.value(t, {});
+}
+
+void check_query(const Domain& d, const SynTerm& t, support::Diagnostics& diags) {
+  Checker c{d, diags, false, "", {}};
+  c.query(t);
 }
 
 void check_program_term(const Domain& d, const SynTerm& t, bool rp, support::Diagnostics& diags) {
