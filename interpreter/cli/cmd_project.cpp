@@ -7,6 +7,7 @@
 #include "cli/common.hpp"
 #include "cli/report_output.hpp"
 #include "projection/initial.hpp"
+#include "projection/partition.hpp"
 #include "projection/report.hpp"
 #include "projection/closed_loop.hpp"
 #include "projection/sampling.hpp"
@@ -133,6 +134,10 @@ int cmd_project(const std::vector<std::string>& args) {
     } else if (closed) {
       r = exact ? projection::project_closed_loop<support::Rational>(e, init, prog, lim, qs, vm.count("no-merge") > 0, true)
                 : projection::project_closed_loop<double>(e, init, prog, lim, qs, vm.count("no-merge") > 0, false);
+    } else if (auto classes = projection::never_meeting_classes(d, init); !vm.count("no-merge") && classes.size() > 1) {
+      // Initial situations that can never meet are projected class by class.
+      r = exact ? projection::project_exact_by_class<support::Rational>(d, init, classes, prog, lim, qs, true)
+                : projection::project_exact_by_class<double>(d, init, classes, prog, lim, qs, false);
     } else {
       projection::PlainStepper st(e);
       std::vector<projection::Start> starts;
