@@ -10,12 +10,14 @@ like with like. Expected values in the 'error' column are the hand-computed
 ones stated in each bench/*.pg file."""
 import argparse
 import json
+import math
 import os
 import platform
 import subprocess
 import sys
 import tempfile
 import time
+from fractions import Fraction
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
@@ -37,15 +39,24 @@ def project(exe, path, extra, timeout=600):
     return json.loads(out.splitlines()[0]), dt, None
 
 
-def best_of(k, f):
-    best = None
+def best_of(k, f, spread=None):
+    """The run with the least --stats seconds of k; `spread` (a list) receives
+    (best, worst) seconds, to show the noise of this shared machine."""
+    best, worst = None, 0.0
     for _ in range(k):
         doc, dt, e = f()
         if e:
             return doc, dt, e
+        worst = max(worst, doc["stats"]["seconds"])
         if best is None or doc["stats"]["seconds"] < best[0]["stats"]["seconds"]:
             best = (doc, dt, e)
+    if spread is not None:
+        spread[:] = [best[0]["stats"]["seconds"], worst]
     return best
+
+
+def noise(spread):
+    return f"best of 3, worst +{100 * (spread[1] / max(spread[0], 1e-9) - 1):.0f}%"
 
 
 def query(doc, name):
@@ -58,6 +69,14 @@ def query(doc, name):
 def coin_file(tmp, n):
     src = open(os.path.join(HERE, "coin.pg")).read().replace("start < 1000", f"start < {n}")
     path = os.path.join(tmp, f"coin_{n}.pg")
+    open(path, "w").write(src)
+    return path
+
+
+def heads_file(tmp, n):
+    src = open(os.path.join(HERE, "coin_heads.pg")).read()
+    src = src.replace("start < 1000", f"start < {n}").replace("heads = 500", f"heads = {n // 2}")
+    path = os.path.join(tmp, f"heads_{n}.pg")
     open(path, "w").write(src)
     return path
 
@@ -104,13 +123,14 @@ def main():
     # minute).
     sizes = [1000, 10000, 100000] if a.quick else [1000, 10000, 100000, 1000000]
     for n in sizes:
-        doc, dt, e = best_of(3, lambda: project(exe, coin_file(tmp, n), []))
+        sp = []
+        doc, dt, e = best_of(3, lambda: project(exe, coin_file(tmp, n), []), sp)
         if e:
             row("coin loop", f"N={n}", note=e)
             continue
         st = doc["stats"]
         row("coin loop", f"N={n}", st["seconds"], st["transitions"] / max(st["seconds"], 1e-9),
-            note=f"{st['configurations']} configs, {st['peak_memory_kb'] // 1024} MiB")
+            note=f"{st['configurations']} configs, {st['peak_memory_kb'] // 1024} MiB, {noise(sp)}")
     for n in ([12, 16] if a.quick else [16, 20]):
         path = coin_file(tmp, n)
         doc, dt, e = project(exe, path, [])
@@ -121,6 +141,27 @@ def main():
         s, ns = doc["stats"]["seconds"], nd["stats"]["seconds"]
         row("coin loop vs naive", f"N={n}", s, doc["stats"]["transitions"] / max(s, 1e-9), ns, ns / max(s, 1e-9),
             note=f"{2 ** n} runs naive")
+
+    # 1b. the coin loop counting heads: merging is everything (t+1
+    # configurations at time t); double vs --exact, whose weights are
+    # C(t,k)/2^t. The exact value must be C(N,N/2)/2^N.
+    for n in ([100, 300] if a.quick else [100, 1000]):
+        path = heads_file(tmp, n)
+        sp, spx = [], []
+        doc, dt, e = best_of(3, lambda: project(exe, path, []), sp)
+        xd, xdt, xe = best_of(3, lambda: project(exe, path, ["--exact"]), spx)
+        if e or xe:
+            row("coin heads", f"N={n}", note=e or xe)
+            continue
+        truth = Fraction(math.comb(n, n // 2), 2 ** n)
+        got = Fraction(query(xd, "half")["exact"])
+        s, xs = doc["stats"]["seconds"], xd["stats"]["seconds"]
+        row("coin heads", f"N={n}", s, doc["stats"]["transitions"] / max(s, 1e-9),
+            err=f"P(heads=N/2) {query(doc, 'half')['value']:.6f}",
+            note=f"{doc['stats']['peak_memory_kb'] // 1024} MiB, {noise(sp)}")
+        row("coin heads --exact", f"N={n}", xs, xd["stats"]["transitions"] / max(xs, 1e-9), ratio=xs / max(s, 1e-9),
+            err="= C(N,N/2)/2^N" if got == truth else "WRONG exact value",
+            note=f"ratio = exact/double; {xd['stats']['peak_memory_kb'] // 1024} MiB, {noise(spx)}")
 
     # 2. the paper's savePaint, closed loop.
     sr = os.path.join(ROOT, "programs", "shipreject.pg")
@@ -143,8 +184,9 @@ def main():
     # / peak configurations.
     base, _, _ = project(exe, coin_file(tmp, 1), [])
     base_kb = base["stats"]["peak_memory_kb"] if base else 0
-    for n in ([4, 6] if a.quick else [6, 8, 10, 11]):
-        doc, dt, e = project(exe, widgets_file(tmp, n), [])
+    for n in ([4, 6] if a.quick else [6, 8, 10, 11, 12]):
+        sp = []
+        doc, dt, e = best_of(3 if n >= 10 else 1, lambda: project(exe, widgets_file(tmp, n), []), sp)
         if e:
             row("widgets exact", f"N={n}", note=e)
             continue
@@ -155,7 +197,8 @@ def main():
         row("widgets exact", f"N={n}", s, st["transitions"] / max(s, 1e-9),
             err=f"P(all) {v:.6f} = 0.97^{n} {0.97 ** n:.6f}",
             note=f"{st['configurations']} configs, peak {st['peak_configurations']} live, "
-                 f"{st['peak_memory_kb'] // 1024} MiB, {per:.0f} B/live config")
+                 f"{st['peak_memory_kb'] // 1024} MiB, {per:.0f} B/live config"
+                 + (f", {noise(sp)}" if n >= 10 else ""))
     # exact with threads: one initial situation per task, 1 vs 2 threads.
     n = 6 if a.quick else 9
     path = widgets_file(tmp, n)

@@ -303,7 +303,7 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
           case Resolution::Step:
             for (int k = 0; k < n.n; ++k) {
               auto& cn = nodes[static_cast<size_t>(n.child_idx[k])];
-              cn.w += n.w * weight_from<W>(n.p[k]);
+              support::add_product(cn.w, n.w, weight_from<W>(n.p[k]));
             }
             break;
         }

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <functional>
 #include <numeric>
+#include <optional>
 #include <ostream>
 #include <stdexcept>
 
@@ -17,7 +18,7 @@ struct Rational::Heap {
   bool dyadic = false;
   int64_t e = 0;
   BigInt m;
-  BigRational q;
+  std::optional<BigRational> q;  // big only (a dyadic copies no rational)
 };
 
 namespace {
@@ -95,7 +96,7 @@ Rational::Form Rational::form() const {
 
 int Rational::sign() const {
   if (small()) return (n_ > 0) - (n_ < 0);
-  return heap()->dyadic ? heap()->m.sign() : heap()->q.sign();
+  return heap()->dyadic ? heap()->m.sign() : heap()->q->sign();
 }
 
 void Rational::set_ratio(Int128 n, Int128 d) {
@@ -177,7 +178,7 @@ void Rational::set(const BigRational& q) {
     return;
   }
   auto* h = new Heap;
-  h->q = q;
+  h->q.emplace(q);
   set_heap(h);
 }
 
@@ -210,7 +211,7 @@ bool Rational::as_dyadic(BigInt& m, int64_t& e) const {
 BigRational Rational::to_big() const {
   if (small()) return BigRational(BigInt(n_), BigInt(d_));
   const Heap& h = *heap();
-  if (!h.dyadic) return h.q;
+  if (!h.dyadic) return *h.q;
   if (h.e >= 0) return BigRational(BigInt(h.m << static_cast<unsigned>(h.e)));
   return BigRational(h.m, BigInt(BigInt(1) << static_cast<unsigned>(-h.e)));
 }
@@ -234,8 +235,8 @@ std::string Rational::text() const {
     if (h.e >= 0) return BigInt(h.m << static_cast<unsigned>(h.e)).str();
     return h.m.str() + "/" + BigInt(BigInt(1) << static_cast<unsigned>(-h.e)).str();
   }
-  const BigInt& n = boost::multiprecision::numerator(h.q);
-  const BigInt& d = boost::multiprecision::denominator(h.q);
+  const BigInt& n = boost::multiprecision::numerator(*h.q);
+  const BigInt& d = boost::multiprecision::denominator(*h.q);
   if (d == 1) return n.str();
   return n.str() + "/" + d.str();
 }
@@ -244,7 +245,7 @@ bool Rational::equal(const Rational& o) const {
   if (small() || o.small()) return n_ == o.n_ && d_ == o.d_ && small() && o.small();
   const Heap &a = *heap(), &b = *o.heap();
   if (a.dyadic != b.dyadic) return false;
-  return a.dyadic ? a.e == b.e && a.m == b.m : a.q == b.q;
+  return a.dyadic ? a.e == b.e && a.m == b.m : *a.q == *b.q;
 }
 
 int Rational::compare(const Rational& o) const {
@@ -358,9 +359,46 @@ Rational Rational::operator-() const {
   } else if (r.heap()->dyadic) {
     r.heap()->m = -r.heap()->m;
   } else {
-    r.heap()->q = -r.heap()->q;
+    *r.heap()->q = -*r.heap()->q;
   }
   return r;
+}
+
+void Rational::add_product(const Rational& a, const Rational& b) {
+  // The hot case of propagation: a dyadic weight times 1/2^k (or any
+  // power of two) added into a dyadic or zero sum, without a temporary.
+  if (!a.small() && a.heap()->dyadic && b.small() && (b.n_ == 1 || b.n_ == -1) && (b.d_ & (b.d_ - 1)) == 0 &&
+      (is_zero() || (!small() && heap()->dyadic)) && this != &a) {
+    int64_t e1 = a.heap()->e - __builtin_ctzll(static_cast<uint64_t>(b.d_));
+    if (is_zero()) {
+      BigInt m = a.heap()->m;
+      if (b.n_ < 0) m = -m;
+      set_dyadic(std::move(m), e1);
+      return;
+    }
+    Heap& h = *heap();
+    const BigInt& ma = a.heap()->m;
+    BigInt m = std::move(h.m);
+    int64_t e = h.e;
+    if (e > e1) {
+      m <<= static_cast<unsigned>(e - e1);
+      e = e1;
+    }
+    if (e == e1) {
+      if (b.n_ > 0) {
+        m += ma;
+      } else {
+        m -= ma;
+      }
+    } else if (b.n_ > 0) {
+      m += ma << static_cast<unsigned>(e1 - e);
+    } else {
+      m -= ma << static_cast<unsigned>(e1 - e);
+    }
+    set_dyadic(std::move(m), e);
+    return;
+  }
+  *this += a * b;
 }
 
 std::ostream& operator<<(std::ostream& os, const Rational& r) { return os << r.text(); }

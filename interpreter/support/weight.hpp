@@ -79,6 +79,8 @@ class Rational {
   Rational& operator*=(const Rational& o);
   Rational& operator/=(const Rational& o);  // o != 0
   Rational operator-() const;
+  // *this += a * b, without the temporary when it can.
+  void add_product(const Rational& a, const Rational& b);
   friend Rational operator+(Rational a, const Rational& b) { return a += b; }
   friend Rational operator-(Rational a, const Rational& b) { return a -= b; }
   friend Rational operator*(Rational a, const Rational& b) { return a *= b; }
@@ -136,6 +138,10 @@ inline Rational weight_from<Rational>(const Num& n) {
 
 inline double to_double(double w) { return w; }
 inline double to_double(const Rational& w) { return static_cast<double>(w); }
+
+// acc += a * b (for doubles exactly that expression: a * b rounded, then added).
+inline void add_product(double& acc, double a, double b) { acc += a * b; }
+inline void add_product(Rational& acc, const Rational& a, const Rational& b) { acc.add_product(a, b); }
 
 inline bool is_zero(double w) { return w == 0.0; }
 inline bool is_zero(const Rational& w) { return w.is_zero(); }

@@ -186,3 +186,34 @@ TEST_CASE("weight: to_num and weight_from", "[support][weight]") {
   CHECK(pg::support::weight_from<Rational>(pg::support::Num::ratio(9, 10)) == Rational(9, 10));
   CHECK(pg::support::weight_from<Rational>(pg::support::Num::inexact(0.25)) == Rational(1, 4));
 }
+
+TEST_CASE("weight: add_product agrees with a += b * c", "[support][weight]") {
+  std::mt19937_64 g(7);
+  BigInt one(1);
+  // Dyadic sums of dyadic weights times +-1/2^k (the fast path), and any
+  // other operands (the general one), including a sum that starts at zero
+  // and a large integer halved back into the small form.
+  std::vector<std::pair<BigRational, BigRational>> cases = {
+      {BigRational(one << 63), BigRational(1, 2)},
+      {BigRational(one << 64), BigRational(-1, 4)},
+  };
+  for (int i = 0; i < 500; ++i) {
+    BigRational a((BigInt(g()) << 64) + (g() | 1), one << static_cast<unsigned>(g() % 200));
+    int64_t k = int64_t(1) << (g() % 62);
+    cases.push_back({a, BigRational(BigInt((g() & 1) ? 1 : -1), BigInt(k))});
+    cases.push_back({a, random_value(g)});
+  }
+  BigRational qacc = 0;
+  Rational acc;
+  for (auto& [qa, qb] : cases) {
+    Rational zero;
+    zero.add_product(Rational(qa), Rational(qb));
+    same(zero, qa * qb);
+    acc.add_product(Rational(qa), Rational(qb));
+    qacc += qa * qb;
+    same(acc, qacc);
+  }
+  double d = 0.1;
+  pg::support::add_product(d, 0.2, 0.3);
+  CHECK(d == 0.1 + 0.2 * 0.3);
+}
