@@ -182,6 +182,15 @@ void Rational::set(const BigRational& q) {
   set_heap(h);
 }
 
+Rational::Rational(const BigInt& n, const BigInt& d) {
+  if (fits(n) && fits(d)) {
+    set_ratio(static_cast<int64_t>(n), static_cast<int64_t>(d));
+    return;
+  }
+  if (d.is_zero()) throw std::overflow_error("division by zero");
+  set(d.sign() < 0 ? BigRational(BigInt(-n), BigInt(-d)) : BigRational(n, d));
+}
+
 Rational::Rational(double v) {
   if (!std::isfinite(v)) {
     set(BigRational(v));  // what cpp_rational does with it

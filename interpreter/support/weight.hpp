@@ -40,6 +40,8 @@ class Rational {
   // The exact value of a finite double.
   explicit Rational(double v);
   explicit Rational(const BigInt& n) { set(BigRational(n)); }
+  // n/d (d != 0), reduced.
+  Rational(const BigInt& n, const BigInt& d);
   explicit Rational(const BigRational& q) { set(q); }
   Rational(const Rational& o) { copy_from(o); }
   Rational(Rational&& o) noexcept : n_(o.n_), d_(o.d_) {

@@ -92,6 +92,10 @@ TEST_CASE("weight: construction and normalisation", "[support][weight]") {
   same(Rational(BigInt(1) << 200), BigRational(BigInt(1) << 200));
   same(Rational(BigRational(BigInt(10), BigInt(1) << 80)), BigRational(BigInt(5), BigInt(1) << 79));
   CHECK_THROWS(Rational(1, 0));
+  same(Rational(BigInt(-6), BigInt(-4)), BigRational(3, 2));
+  same(Rational(BigInt(3) << 100, BigInt(-6) << 100), BigRational(-1, 2));
+  same(Rational(BigInt(1), BigInt(3) << 100), BigRational(BigInt(1), BigInt(3) << 100));
+  CHECK_THROWS(Rational(BigInt(1) << 80, BigInt(0)));
 }
 
 TEST_CASE("weight: promotion past 64 bits and demotion back", "[support][weight]") {
