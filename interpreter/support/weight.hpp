@@ -156,6 +156,12 @@ std::string exact_text(double w);
 Num to_num(double w);
 Num to_num(const Rational& w);
 
+// A weight as a Num, exactly (num.hpp has the double and cpp_rational ones).
+inline Num num_of_weight(const Rational& w) {
+  if (w.form() == Rational::Form::Small) return Num::ratio(w.small_num(), w.small_den());
+  return Num::from_rational(w.to_big());
+}
+
 inline size_t weight_hash(double w) { return std::hash<double>()(w); }
 size_t weight_hash(const Rational& w);
 
