@@ -8,6 +8,7 @@
 #include <string>
 
 #include "grammar/parser_rules.hpp"
+#include "support/utf8.hpp"
 
 namespace pg::syntax {
 namespace detail {
@@ -71,7 +72,17 @@ bool parse_span(State& st, const char* b, const char* e, SynTerm& out) {
   return false;
 }
 
-bool has_nul(const std::string& text) { return text.find('\0') != std::string::npos; }
+// Input must be text in UTF-8 (every name can reach JSON): false, with a
+// located error at the first offending byte, when it is not.
+bool check_text(const support::SourceFile& file, support::Diagnostics& diags) {
+  size_t bad = support::invalid_utf8_at(file.text);
+  if (bad == std::string::npos) return true;
+  if (file.text[bad] == '\0')
+    diags.error(file.loc_of(bad), "file is not text (contains a NUL byte)");
+  else
+    diags.error(file.loc_of(bad), "not valid UTF-8 (" + support::describe_byte(file.text, bad) + ")");
+  return false;
+}
 
 // Skips a UTF-8 byte order mark.
 const char* text_begin(const std::string& text) {
@@ -92,10 +103,7 @@ std::vector<SynTerm> parse_file(uint32_t file_id, support::Diagnostics& diags) {
     detail::State st;
     st.file = &file;
     st.base = file.text.data();
-    if (detail::has_nul(file.text)) {
-      diags.error(file.loc_of(0), "file is not text (contains a NUL byte)");
-      return clauses;
-    }
+    if (!detail::check_text(file, diags)) return clauses;
     const char* b = detail::text_begin(file.text);
     const char* e = file.text.data() + file.text.size();
     for (const detail::ClauseSpan& span : detail::scan_clauses(st, b, e, diags)) {
@@ -124,10 +132,7 @@ bool parse_term(uint32_t file_id, SynTerm& out, support::Diagnostics& diags) {
     st.file = &file;
     st.base = file.text.data();
     st.leftover_message = "expected the end of the term";
-    if (detail::has_nul(file.text)) {
-      diags.error(file.loc_of(0), "file is not text (contains a NUL byte)");
-      return false;
-    }
+    if (!detail::check_text(file, diags)) return false;
     const char* b = detail::text_begin(file.text);
     const char* e = file.text.data() + file.text.size();
     size_t before = diags.error_count();

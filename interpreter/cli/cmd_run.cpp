@@ -1,5 +1,7 @@
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include <nlohmann/json.hpp>
 
 #include "ast/printer.hpp"
@@ -10,6 +12,7 @@
 #include "projection/initial.hpp"
 #include "projection/sampling.hpp"
 #include "support/format.hpp"
+#include "support/interrupt.hpp"
 
 namespace pg::cli {
 
@@ -32,6 +35,23 @@ std::vector<std::string> split_top(const std::string& s) {
   }
   if (!cur.empty()) out.push_back(cur);
   return out;
+}
+
+// The exit code of a finished run (its end event already printed): 1 after
+// an error (reported as a diagnostic), 128 + the signal after SIGINT/SIGTERM.
+template <class W>
+int run_exit_code(const online::RunResult<W>& res) {
+  if (res.status == "interrupted") {
+    std::cerr << "pgolog run: " << res.message << "\n";
+    return 128 + support::interrupt_signal();
+  }
+  if (res.status == "error") {
+    support::Diagnostics ds;
+    ds.error(res.loc, res.message);
+    print_diags(ds);
+    return kFail;
+  }
+  return kOk;
 }
 
 template <class W>
@@ -87,24 +107,10 @@ int do_run(semantics::Engine& e, const std::vector<std::pair<support::Num, seman
       }
     }
     pr.start(main, file, "sim", ro.seed, s0);
-    auto res = online::run_sim<W>(e, u, b0, s0, ast::atom(ast::names().kernel), prog, ro, sink);
-    if (res.status == "error") {
-      support::Diagnostics ds;
-      ds.error(res.loc, res.message);
-      print_diags(ds);
-      return kFail;
-    }
-    return kOk;
+    return run_exit_code(online::run_sim<W>(e, u, b0, s0, ast::atom(ast::names().kernel), prog, ro, sink));
   }
   pr.start(main, file, "env", ro.seed, nullptr);
-  auto res = online::run_env<W>(e, u, b0, init.front().second, prog, ro, sink);
-  if (res.status == "error") {
-    support::Diagnostics ds;
-    ds.error(res.loc, res.message);
-    print_diags(ds);
-    return kFail;
-  }
-  return kOk;
+  return run_exit_code(online::run_env<W>(e, u, b0, init.front().second, prog, ro, sink));
 }
 
 }  // namespace
@@ -115,6 +121,7 @@ int cmd_run(const std::vector<std::string>& args) {
       ("main", po::value<std::string>()->default_value("main"), "entry procedure")
       ("world", po::value<std::string>()->default_value("sim"), "the real world: sim (a simulated world running the process models)")
       ("env", po::value<std::string>(), "the real world is an external process speaking JSON Lines on stdin/stdout")
+      ("env-timeout", po::value<std::string>(), "with --env: end the run with status error when the environment is silent for S seconds while the program waits for it (or reads nothing while pgolog sends)")
       ("truth", po::value<std::string>(), "fix the true initial situation, e.g. 'fl=true,pa=false' (default: drawn from the prior)")
       ("seed", po::value<uint64_t>(), "random seed of the simulated world (default: from the clock; always printed)")
       ("clock", po::value<std::string>()->default_value("events"), "events: time jumps to the next event")
@@ -159,6 +166,13 @@ int cmd_run(const std::vector<std::string>& args) {
     if (vm.count("exact")) return usage_error("run", "--particles and --exact exclude each other");
   }
   if (vm.count("env")) ro.env_command = vm["env"].as<std::string>();
+  if (vm.count("env-timeout")) {
+    if (!vm.count("env")) return usage_error("run", "--env-timeout needs --env COMMAND");
+    auto s = support::Num::parse(vm["env-timeout"].as<std::string>());
+    if (!s || s->sign() <= 0 || !std::isfinite(s->to_double()))
+      return usage_error("run", "--env-timeout needs a positive number of seconds");
+    ro.env_timeout = s->to_double();
+  }
   if (vm.count("env") && vm.count("truth")) return usage_error("run", "--truth is for the simulated world, not --env");
   ro.seed = vm.count("seed") ? vm["seed"].as<uint64_t>() : projection::clock_seed();
   std::string file = vm["file"].as<std::string>();
@@ -209,6 +223,7 @@ int cmd_run(const std::vector<std::string>& args) {
   try {
     auto init = projection::initial_situations(e);
     ast::T prog = ast::atom(main);
+    support::install_interrupt_handlers();  // from here on SIGINT/SIGTERM end the run cleanly
     if (vm.count("exact"))
       return do_run<support::Rational>(e, init, prog, ro, truth, format == "json", file, main);
     return do_run<double>(e, init, prog, ro, truth, format == "json", file, main);

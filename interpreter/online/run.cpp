@@ -1,22 +1,22 @@
 #include "online/run.hpp"
 
-#include <fcntl.h>
 #include <poll.h>
-
-#include <optional>
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <thread>
 
 #include "ast/printer.hpp"
+#include "online/env_message.hpp"
+#include "online/env_process.hpp"
 #include "projection/closed_loop.hpp"
 #include "projection/sampling.hpp"
+#include "support/format.hpp"
+#include "support/interrupt.hpp"
+#include "support/utf8.hpp"
 
 namespace pg::online {
 
@@ -36,6 +36,16 @@ void fill_watch(belief::Updater<W>& u, belief::Belief<W> b, const RunOptions& op
     W v = u.bel(b, f);
     ev.bel.push_back({text, support::to_double(v)});
     ev.bel_exact.push_back({text, support::exact_text(v)});
+  }
+}
+
+// Sleeps until `due`, or less when SIGINT/SIGTERM arrives.
+void sleep_until_or_interrupt(std::chrono::steady_clock::time_point due) {
+  for (;;) {
+    auto left = std::chrono::duration_cast<std::chrono::milliseconds>(due - std::chrono::steady_clock::now()).count();
+    if (left <= 0 || support::interrupt_signal()) return;
+    pollfd pf{support::interrupt_fd(), POLLIN, 0};
+    poll(&pf, 1, static_cast<int>(std::min<int64_t>(left, 1000000)));
   }
 }
 
@@ -132,6 +142,11 @@ RunResult<W> run_sim(semantics::Engine& e, belief::Updater<W>& u, belief::Belief
   };
   try {
     for (;;) {
+      if (int sig = support::interrupt_signal()) {
+        res.message = "interrupted by " + support::signal_text(sig);
+        finish("interrupted", c);
+        return res;
+      }
       Resolution r = st.resolve(c);
       for (T p : r.printed) {
         Event ev;
@@ -164,7 +179,7 @@ RunResult<W> run_sim(semantics::Engine& e, belief::Updater<W>& u, belief::Belief
           }
           if (opt.clock == Clock::Realtime) {
             auto due = wall0 + std::chrono::duration<double>((t - t0).to_double());
-            std::this_thread::sleep_until(due);
+            sleep_until_or_interrupt(std::chrono::time_point_cast<std::chrono::steady_clock::duration>(due));
           }
           c = next;
           continue;
@@ -214,156 +229,6 @@ RunResult<W> run_sim(semantics::Engine& e, belief::Updater<W>& u, belief::Belief
 
 namespace {
 
-struct Child {
-  pid_t pid = -1;
-  int to = -1, from = -1;
-  std::string buf;
-  bool eof = false;
-  bool reaped = false;
-  int status = 0;
-
-  // The command's exit code if it has ended within wait_ms (-1: killed by a
-  // signal); nullopt while it still runs.
-  std::optional<int> exit_code(int wait_ms) {
-    for (int i = 0; pid > 0 && !reaped; ++i) {
-      if (waitpid(pid, &status, WNOHANG) == pid) {
-        reaped = true;
-        break;
-      }
-      if (i * 10 >= wait_ms) return std::nullopt;
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    if (!reaped) return std::nullopt;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  }
-
-  bool start(const std::string& cmd, std::string& err) {
-    int in[2], out[2];
-    if (pipe(in) != 0 || pipe(out) != 0) {
-      err = "cannot create pipes";
-      return false;
-    }
-    pid = fork();
-    if (pid < 0) {
-      err = "cannot start the environment";
-      return false;
-    }
-    if (pid == 0) {
-      setpgid(0, 0);  // its own process group: stopping it stops what sh started
-      dup2(in[0], 0);
-      dup2(out[1], 1);
-      close(in[0]);
-      close(in[1]);
-      close(out[0]);
-      close(out[1]);
-      execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
-      _exit(127);
-    }
-    setpgid(pid, pid);
-    close(in[0]);
-    close(out[1]);
-    to = in[1];
-    from = out[0];
-    signal(SIGPIPE, SIG_IGN);
-    return true;
-  }
-
-  void send(const std::string& line) {
-    std::string l = line + "\n";
-    const char* p = l.data();
-    size_t n = l.size();
-    while (n > 0) {
-      ssize_t w = write(to, p, n);
-      if (w <= 0) return;
-      p += w;
-      n -= static_cast<size_t>(w);
-    }
-  }
-
-  // Reads one line; timeout_ms < 0 waits forever. Returns 1 line, 0 timeout, -1 EOF.
-  int read_line(std::string& line, int timeout_ms) {
-    auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms < 0 ? 0 : timeout_ms);
-    for (;;) {
-      size_t nl = buf.find('\n');
-      if (nl != std::string::npos) {
-        line = buf.substr(0, nl);
-        buf.erase(0, nl + 1);
-        return 1;
-      }
-      if (eof) {
-        if (!buf.empty()) {
-          line = buf;
-          buf.clear();
-          return 1;
-        }
-        return -1;
-      }
-      int wait = -1;
-      if (timeout_ms >= 0) {
-        auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()).count();
-        if (left <= 0) return 0;
-        wait = static_cast<int>(left);
-      }
-      pollfd pfd{from, POLLIN, 0};
-      int pr = poll(&pfd, 1, wait);
-      if (pr == 0) return 0;
-      if (pr < 0) continue;
-      char tmp[4096];
-      ssize_t got = read(from, tmp, sizeof tmp);
-      if (got <= 0) {
-        eof = true;
-        continue;
-      }
-      buf.append(tmp, static_cast<size_t>(got));
-    }
-  }
-
-  void stop() {
-    if (pid <= 0) return;
-    if (to >= 0) close(to);
-    to = -1;
-    // The command runs in its own process group (pgid = pid): give it half a
-    // second to end after its input closes, then SIGTERM the group, then SIGKILL.
-    const pid_t group = pid;
-    auto alive = [&] {
-      if (!reaped) {
-        if (waitpid(pid, &status, WNOHANG) == pid) reaped = true;
-      }
-      return kill(-group, 0) == 0;
-    };
-    auto wait_gone = [&](int ms) {
-      for (int i = 0; i < ms / 25; ++i) {
-        if (!alive()) return true;
-        std::this_thread::sleep_for(std::chrono::milliseconds(25));
-      }
-      return !alive();
-    };
-    if (!wait_gone(500)) {
-      kill(-group, SIGTERM);
-      if (!wait_gone(1000)) kill(-group, SIGKILL);
-    }
-    if (!reaped) waitpid(pid, &status, 0);
-    reaped = true;
-    pid = -1;
-    if (from >= 0) close(from);
-    from = -1;
-  }
-  ~Child() { stop(); }
-};
-
-T json_value_term(const nlohmann::json& v) {
-  if (v.is_null()) return ast::names().t_nil;
-  if (v.is_boolean()) return v.get<bool>() ? ast::names().t_true : ast::names().t_false;
-  if (v.is_number_integer()) return ast::number(Num(v.get<int64_t>()));
-  if (v.is_number()) {
-    auto n = Num::parse(v.dump());
-    if (n) return ast::number(*n);
-    return ast::number(Num::inexact(v.get<double>()));
-  }
-  if (v.is_string()) return ast::atom(v.get<std::string>());
-  throw std::runtime_error("a value must be a string, number, boolean or null");
-}
-
 nlohmann::json term_json(T t) {
   if (t->is_num()) {
     if (t->num.is_integer() && t->num.exact()) return t->num.num();
@@ -378,13 +243,23 @@ nlohmann::json term_json(T t) {
   return ast::show(t);
 }
 
+int timeout_ms(const std::optional<double>& seconds) {
+  if (!seconds) return -1;
+  return static_cast<int>(std::min(*seconds * 1000.0, 2e9));
+}
+
+std::string seconds_text(double s) {
+  std::string t = support::fmt_num(s);
+  return t + (t == "1" ? " second" : " seconds");
+}
+
 }  // namespace
 
 template <class W>
 RunResult<W> run_env(semantics::Engine& e, belief::Updater<W>& u, belief::Belief<W> b0, State observed_state,
                      T prog, const RunOptions& opt, const EventSink& sink) {
   RunResult<W> res;
-  Child child;
+  EnvProcess child;
   std::string err;
   State s = observed_state;
   belief::Belief<W> b = b0;
@@ -401,17 +276,30 @@ RunResult<W> run_env(semantics::Engine& e, belief::Updater<W>& u, belief::Belief
     ev.message = res.message;
     sink(ev);
   };
-  if (!child.start(opt.env_command, err)) {
-    res.message = err;
+  // A signal ends the run: its end event, then the environment is stopped at once.
+  auto interrupted = [&] {
+    res.message = "interrupted by " + support::signal_text(support::interrupt_signal());
+    finish("interrupted");
+    child.stop(true);
+    return res;
+  };
+  auto fail = [&](std::string msg) {
+    res.message = std::move(msg);
     finish("error");
     return res;
-  }
+  };
+  if (!child.start(opt.env_command, err)) return fail(err);
   std::mt19937_64 g(projection::mix_seed(opt.seed, 0));
   auto wall0 = std::chrono::steady_clock::now();
   Num t0 = s->start;
   size_t lineno = 0;
+  const int env_timeout = timeout_ms(opt.env_timeout);
+  const std::string silent = opt.env_timeout ? "the environment sent nothing for " + seconds_text(*opt.env_timeout) +
+                                                   " while the program was waiting (--env-timeout)"
+                                             : "";
   try {
     for (;;) {
+      if (support::interrupt_signal()) return interrupted();
       belief::View<W> view(u, b);
       e.set_belief(&view);
       semantics::Turn tr = e.turn(p, s);
@@ -420,7 +308,7 @@ RunResult<W> run_env(semantics::Engine& e, belief::Updater<W>& u, belief::Belief
       e.set_belief(nullptr);
       if (tr.kind == TurnKind::Done) {
         finish("final");
-        child.stop();
+        child.stop(false);
         return res;
       }
       if (tr.kind == TurnKind::Silent) {
@@ -455,7 +343,25 @@ RunResult<W> run_env(semantics::Engine& e, belief::Updater<W>& u, belief::Belief
             j["id"] = term_json(br.action->arg(0));
             j["value"] = term_json(br.action->arg(1));
             j["t"] = term_json(ast::number(s->start));
-            child.send(j.dump());
+            // Blocks while the environment does not read; never drops the message.
+            switch (child.send(j.dump(), env_timeout)) {
+              case EnvProcess::Io::Ok:
+                break;
+              case EnvProcess::Io::Interrupted:
+                return interrupted();
+              case EnvProcess::Io::Timeout:
+                return fail("the environment read nothing for " + seconds_text(*opt.env_timeout) +
+                            " while pgolog was sending " + ast::show(br.action) + " (--env-timeout)");
+              case EnvProcess::Io::Eof:
+              case EnvProcess::Io::TooLong:
+              case EnvProcess::Io::Closed: {
+                bool failed = false;
+                int code = 0;
+                auto how = child.ended(500, failed, code);
+                return fail("the environment no longer reads its input, so " + ast::show(br.action) +
+                            " could not be delivered" + (how ? " (the command " + *how + ")" : ""));
+              }
+            }
           }
           Event ev;
           ev.t = s->start;
@@ -480,101 +386,78 @@ RunResult<W> run_env(semantics::Engine& e, belief::Updater<W>& u, belief::Belief
         if (!tr.wake) horizon_first = true;
         auto due = wall0 + std::chrono::duration<double>((due_t - t0).to_double());
         auto left = std::chrono::duration_cast<std::chrono::milliseconds>(due - std::chrono::steady_clock::now()).count();
-        timeout = static_cast<int>(std::max<int64_t>(0, left));
+        timeout = static_cast<int>(std::clamp<int64_t>(left, 0, 2000000000));
       }
+      bool silence_first = env_timeout >= 0 && (timeout < 0 || env_timeout < timeout);
       std::string line;
-      int got = child.read_line(line, timeout);
-      if (got == 0 && horizon_first) {  // realtime: the clock has reached the horizon
+      EnvProcess::Io got = child.read_line(line, silence_first ? env_timeout : timeout);
+      if (got == EnvProcess::Io::Interrupted) return interrupted();
+      if (got == EnvProcess::Io::Timeout && silence_first) return fail(silent);
+      if (got == EnvProcess::Io::Timeout && horizon_first) {  // realtime: the clock has reached the horizon
         if (s->start < *opt.horizon) s = semantics::with_start(s, *opt.horizon);
         finish("cut");
         return res;
       }
-      if (got == 0) {  // realtime: the wake time has come
+      if (got == EnvProcess::Io::Timeout) {  // realtime: the wake time has come
         Num t = *tr.wake;
         s = semantics::with_start(s, t);
         b = u.act(b, ast::compound(ast::names().tupdate, {ast::number(t)}), t);
         continue;
       }
-      if (got < 0) {
-        // A command that failed (not found: 127) is an error, not a plan that got stuck.
-        auto code = child.exit_code(500);
-        if (code && *code != 0) {
-          res.message = "the environment command exited with status " + std::to_string(*code) +
-                        (*code == 127 ? " (command not found?)" : "") + ": '" + opt.env_command + "'";
-          finish("error");
-          return res;
-        }
+      if (got == EnvProcess::Io::Eof || got == EnvProcess::Io::Closed) {
+        // A command that failed (not found: 127, or killed) is an error, not a plan that got stuck.
+        bool failed = false;
+        int code = 0;
+        auto how = child.ended(500, failed, code);
+        if (how && failed)
+          return fail("the environment command " + *how + (code == 127 ? " (command not found?)" : "") + ": '" +
+                      support::quote_prefix(opt.env_command) + "'");
         res.message = "the environment closed its output while the program was waiting";
         finish("blocked");
         return res;
       }
       ++lineno;
-      if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-      nlohmann::json m;
-      std::string why;
-      try {
-        m = nlohmann::json::parse(line);
-        if (!m.is_object() || !m.contains("type") || !m["type"].is_string()) why = "expected an object with a \"type\"";
-      } catch (const nlohmann::json::exception&) {
-        why = "not valid JSON";
-      }
-      std::string type = why.empty() ? m["type"].get<std::string>() : "";
-      if (why.empty() && type == "time") {
-        if (!m.contains("t") || !m["t"].is_number()) {
-          why = "a time message needs a number \"t\"";
-        } else {
-          T tv = json_value_term(m["t"]);
-          Num t = tv->num;
-          if (t < s->start) {
-            why = "time goes backwards (" + t.to_string() + " < " + s->start.to_string() + ")";
-          } else if (opt.clock != Clock::Realtime) {
-            if (opt.horizon && *opt.horizon < t) {
-              finish("cut");
-              return res;
-            }
-            s = semantics::with_start(s, t);
-            b = u.act(b, ast::compound(ast::names().tupdate, {ast::number(t)}), t);
-            continue;
-          } else {
-            continue;  // --realtime: the wall clock rules
+      if (got == EnvProcess::Io::TooLong)
+        return fail("line " + std::to_string(lineno) + " from the environment is longer than " +
+                    std::to_string(kMaxEnvLine) + " bytes (the maximum): " + support::quote_prefix(line) );
+      EnvMessage m = parse_env_message(line);
+      std::string why = m.why;
+      switch (m.kind) {
+        case EnvMessage::Kind::Blank:
+          continue;
+        case EnvMessage::Kind::Time:
+          if (m.t < s->start) {
+            why = "time goes backwards (" + m.t.to_string() + " < " + s->start.to_string() + ")";
+            break;
           }
+          if (opt.clock == Clock::Realtime) continue;  // --realtime: the wall clock rules
+          if (opt.horizon && *opt.horizon < m.t) {
+            finish("cut");
+            return res;
+          }
+          s = semantics::with_start(s, m.t);
+          b = u.act(b, ast::compound(ast::names().tupdate, {ast::number(m.t)}), m.t);
+          continue;
+        case EnvMessage::Kind::Reply: {
+          auto ob = u.observe(b, m.reply, s->start);
+          if (!ob)
+            return fail(ast::show(m.reply) + " has probability 0 under the model at t=" + s->start.to_string() +
+                        " (environment line " + std::to_string(lineno) + ": " + support::quote_prefix(line) + ")");
+          b = *ob;
+          s = e.apply(m.reply, s);
+          Event ev;
+          ev.t = s->start;
+          ev.source = "world";
+          ev.action = m.reply;
+          fill_watch(u, b, opt, ev);
+          sink(ev);
+          continue;
         }
-      } else if (why.empty() && type == "reply") {
-        if (!m.contains("id") || !m.contains("value")) {
-          why = "a reply message needs \"id\" and \"value\"";
-        } else {
-          T reply;
-          try {
-            reply = ast::compound("reply", {json_value_term(m["id"]), json_value_term(m["value"])});
-          } catch (const std::exception& ex) {
-            why = ex.what();
-            reply = nullptr;
-          }
-          if (reply) {
-            auto ob = u.observe(b, reply, s->start);
-            if (!ob) {
-              res.message = ast::show(reply) + " has probability 0 under the model at t=" + s->start.to_string() +
-                            " (environment line " + std::to_string(lineno) + ": " + line + ")";
-              finish("error");
-              return res;
-            }
-            b = *ob;
-            s = e.apply(reply, s);
-            Event ev;
-            ev.t = s->start;
-            ev.source = "world";
-            ev.action = reply;
-            fill_watch(u, b, opt, ev);
-            sink(ev);
-            continue;
-          }
-        }
-      } else if (why.empty()) {
-        why = "unknown message type \"" + type + "\" (expected \"reply\" or \"time\")";
+        case EnvMessage::Kind::Bad:
+          break;
       }
-      res.message = "malformed message from the environment (line " + std::to_string(lineno) + "): " + line + ": " + why;
-      finish("error");
-      return res;
+      return fail("malformed message from the environment (line " + std::to_string(lineno) +
+                  "): " + support::quote_prefix(line) + ": " + why);
     }
   } catch (const RuntimeError& ex) {
     e.set_belief(nullptr);

@@ -29,6 +29,7 @@ struct RunOptions {
   std::optional<uint64_t> max_steps;
   std::vector<std::pair<std::string, T>> watch;  // (text as given, formula)
   std::string env_command;                       // non-empty: external environment
+  std::optional<double> env_timeout;             // --env-timeout S: seconds of silence that end the run
   size_t particles = 0;                          // > 0: particle belief (--particles N)
 };
 
@@ -40,7 +41,7 @@ struct Event {
   std::vector<std::pair<std::string, double>> bel;  // --watch values after the event
   std::vector<std::pair<std::string, std::string>> bel_exact;
   // end / start events
-  std::string status;  // final | blocked | cut | error
+  std::string status;  // final | blocked | cut | error | interrupted
   std::string message; // error text
   State truth = nullptr;
 };
@@ -49,7 +50,7 @@ using EventSink = std::function<void(const Event&)>;
 
 template <class W>
 struct RunResult {
-  std::string status;  // final | blocked | cut | error
+  std::string status;  // final | blocked | cut | error | interrupted (SIGINT/SIGTERM)
   std::string message;
   support::Loc loc;
   State truth = nullptr;       // the world's final state (sim)

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <tuple>
 
+#include "support/utf8.hpp"
+
 namespace pg::support {
 
 void Diagnostics::add(Severity s, Loc loc, std::string msg) {
@@ -58,6 +60,27 @@ void Diagnostics::sort() {
       std::count_if(items_.begin(), items_.end(), [](auto& d) { return d.severity == Severity::Error; }));
 }
 
+namespace {
+
+// `s` with every byte outside well-formed, printable UTF-8 replaced by '?'
+// (tabs kept), and a window's cut-off partial characters at either end too.
+std::string printable_bytes(std::string_view s) {
+  std::string out(s);
+  size_t i = 0;
+  while (i < out.size()) {
+    size_t bad = invalid_utf8_at(std::string_view(out).substr(i));
+    size_t stop = bad == std::string_view::npos ? out.size() : i + bad;
+    for (; i < stop; ++i) {
+      unsigned char c = static_cast<unsigned char>(out[i]);
+      if ((c < 0x20 && c != '\t') || c == 0x7F) out[i] = '?';
+    }
+    if (i < out.size()) out[i++] = '?';
+  }
+  return out;
+}
+
+}  // namespace
+
 std::string render(const Diagnostic& d, bool colour) {
   const char* label = d.severity == Severity::Error ? "error" : d.severity == Severity::Warning ? "warning" : "note";
   const char* c_on = !colour ? "" : d.severity == Severity::Error ? "\033[1;31m" : d.severity == Severity::Warning ? "\033[1;35m" : "\033[1;36m";
@@ -68,14 +91,23 @@ std::string render(const Diagnostic& d, bool colour) {
     const SourceFile& f = sources().get(d.loc.file);
     out += bold + f.name + ":" + std::to_string(d.loc.line) + ":" + std::to_string(d.loc.col) + ":" + off + " ";
     out += std::string(c_on) + label + ":" + off + " " + d.message + "\n";
-    std::string_view line = f.line_text(d.loc.line);
-    out += "  ";
+    // A long line is shown as a window of at most kShownLine bytes around
+    // the column, its cut ends marked "..."; bytes that are not printable
+    // UTF-8 text are shown as '?', one for one, so that the caret stays aligned.
+    std::string_view full = f.line_text(d.loc.line);
+    constexpr size_t kShownLine = 160;
+    size_t from = 0;
+    if (full.size() > kShownLine && d.loc.col > kShownLine / 2) from = std::min<size_t>(d.loc.col - kShownLine / 2, full.size() - kShownLine);
+    std::string line = printable_bytes(full.substr(from, kShownLine));
+    uint32_t col = d.loc.col - static_cast<uint32_t>(from);
+    out += from > 0 ? "  ..." : "  ";
     out += line;
-    out += "\n  ";
-    for (uint32_t i = 1; i < d.loc.col && i - 1 < line.size(); ++i) out += line[i - 1] == '\t' ? '\t' : ' ';
+    if (from + kShownLine < full.size()) out += "...";
+    out += from > 0 ? "\n     " : "\n  ";
+    for (uint32_t i = 1; i < col && i - 1 < line.size(); ++i) out += line[i - 1] == '\t' ? '\t' : ' ';
     out += c_on;
     out += '^';
-    uint32_t avail = line.size() >= d.loc.col ? static_cast<uint32_t>(line.size() - d.loc.col + 1) : 1;
+    uint32_t avail = line.size() >= col ? static_cast<uint32_t>(line.size() - col + 1) : 1;
     uint32_t len = std::min(d.loc.len, avail);
     for (uint32_t i = 1; i < len; ++i) out += '~';
     out += off;

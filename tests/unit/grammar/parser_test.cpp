@@ -125,7 +125,7 @@ TEST_CASE("parser: quoted atoms", "[grammar]") {
   CHECK(one("'%not a comment'.") == "'%not a comment'");
   CHECK(one("include('other.pg').") == "include('other.pg')");
   CHECK(one("'My Functor'(a, b).") == "My Functor(a,b)");
-  CHECK(one("'\xff\xfe'.") == "'\xff\xfe'");  // invalid UTF-8 is kept as bytes
+  CHECK(errs("'\xff\xfe'.") == "1:2: not valid UTF-8 (byte 0xFF)");  // rejected: names reach JSON
   CHECK(errs("x('a\\qb').") == "1:5: invalid escape sequence '\\q'");
 }
 
@@ -306,7 +306,7 @@ TEST_CASE("parser: recovery gives one error per broken clause", "[grammar]") {
 TEST_CASE("parser: robustness", "[grammar]") {
   SECTION("NUL byte") {
     Parsed p = parse(std::string("fluent(a).\n\0x.", 14));
-    CHECK(p.errors() == "1:1: file is not text (contains a NUL byte)");
+    CHECK(p.errors() == "2:1: file is not text (contains a NUL byte)");  // located at the NUL
     CHECK(p.clauses.empty());
   }
   SECTION("depth limit, compounds") {

@@ -1,0 +1,91 @@
+#include "online/env_message.hpp"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "support/utf8.hpp"
+
+namespace pg::online {
+
+namespace {
+
+using support::Num;
+
+struct BadValue {
+  std::string why;
+};
+
+// A number from the environment, or BadValue.
+Num json_number(const nlohmann::json& v) {
+  if (v.is_number_unsigned()) {
+    auto u = v.get<uint64_t>();
+    if (u > static_cast<uint64_t>(INT64_MAX))
+      throw BadValue{"the integer " + std::to_string(u) + " is out of range (at most 9223372036854775807)"};
+    return Num(static_cast<int64_t>(u));
+  }
+  if (v.is_number_integer()) return Num(v.get<int64_t>());
+  double d = v.get<double>();
+  if (!std::isfinite(d)) throw BadValue{"a number must be finite"};
+  if (auto n = Num::parse(v.dump())) return *n;
+  return Num::inexact(d);
+}
+
+ast::T json_value_term(const nlohmann::json& v) {
+  if (v.is_null()) return ast::names().t_nil;
+  if (v.is_boolean()) return v.get<bool>() ? ast::names().t_true : ast::names().t_false;
+  if (v.is_number()) return ast::number(json_number(v));
+  if (v.is_string()) return ast::atom(v.get<std::string>());
+  throw BadValue{"a value must be a string, number, boolean or null"};
+}
+
+}  // namespace
+
+EnvMessage parse_env_message(std::string_view line) {
+  EnvMessage m;
+  if (line.find_first_not_of(" \t\r") == std::string_view::npos) return m;
+  m.kind = EnvMessage::Kind::Bad;
+  size_t bad = support::invalid_utf8_at(line);
+  if (bad != std::string_view::npos) {
+    m.why = "not valid UTF-8 (" + support::describe_byte(line, bad) + " at column " + std::to_string(bad + 1) + ")";
+    return m;
+  }
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(line);
+  } catch (const nlohmann::json::exception&) {
+    m.why = "not valid JSON";
+    return m;
+  }
+  if (!j.is_object() || !j.contains("type") || !j["type"].is_string()) {
+    m.why = "expected an object with a \"type\"";
+    return m;
+  }
+  std::string type = j["type"].get<std::string>();
+  try {
+    if (type == "time") {
+      if (!j.contains("t") || !j["t"].is_number()) {
+        m.why = "a time message needs a number \"t\"";
+        return m;
+      }
+      m.t = json_number(j["t"]);
+      m.kind = EnvMessage::Kind::Time;
+      return m;
+    }
+    if (type == "reply") {
+      if (!j.contains("id") || !j.contains("value")) {
+        m.why = "a reply message needs \"id\" and \"value\"";
+        return m;
+      }
+      m.reply = ast::compound("reply", {json_value_term(j["id"]), json_value_term(j["value"])});
+      m.kind = EnvMessage::Kind::Reply;
+      return m;
+    }
+  } catch (const BadValue& b) {
+    m.why = b.why;
+    return m;
+  }
+  m.why = "unknown message type \"" + support::quote_prefix(type, 40) + "\" (expected \"reply\" or \"time\")";
+  return m;
+}
+
+}  // namespace pg::online
