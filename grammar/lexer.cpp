@@ -378,12 +378,18 @@ std::vector<ClauseSpan> scan_clauses(const State& st, const char* b, const char*
 
 }  // namespace detail
 
-bool input_complete(std::string_view text) {
-  const char* p = text.data();
-  const char* e = p + text.size();
-  int depth = 0;
-  bool complete = false;
+namespace {
+
+// Scans [p, e) from state `st` (the completeness rule of input_complete).
+void scan_input(InputScanner::State& st, const char* p, const char* e) {
   while (p < e) {
+    if (st.in_comment) {
+      while (p + 1 < e && !(p[0] == '*' && p[1] == '/')) ++p;
+      if (p + 1 >= e) return;  // still inside the comment
+      p += 2;
+      st.in_comment = false;
+      continue;
+    }
     char c = *p;
     if (detail::is_space(c)) {
       ++p;
@@ -391,33 +397,61 @@ bool input_complete(std::string_view text) {
       while (p < e && *p != '\n') ++p;
     } else if (c == '/' && p + 1 < e && p[1] == '*') {
       p += 2;
-      while (p + 1 < e && !(p[0] == '*' && p[1] == '/')) ++p;
-      if (p + 1 >= e) return false;  // still inside a comment
-      p += 2;
+      st.in_comment = true;
     } else if (c == '\'' || c == '"') {
       const char* stop = nullptr;
       const char* q = detail::quote_end(p, e, &stop);
-      if (!q && stop >= e) return false;  // still inside the quotes
+      st.complete = false;
+      if (!q && stop >= e) {  // still inside the quotes
+        st.in_quote = true;
+        return;
+      }
       p = q ? q : stop;
-      complete = false;
     } else if (c == '(' || c == '[') {
-      ++depth;
+      ++st.depth;
       ++p;
-      complete = false;
+      st.complete = false;
     } else if (c == ')' || c == ']') {
-      if (depth > 0) --depth;
+      if (st.depth > 0) --st.depth;
       ++p;
-      complete = false;
+      st.complete = false;
     } else if (detail::is_end_dot(p, e)) {
       // A '.' inside open brackets ("prob(0.") is taken as not yet complete.
-      complete = depth == 0;
+      st.complete = st.depth == 0;
       ++p;
     } else {
       ++p;
-      complete = false;
+      st.complete = false;
     }
   }
-  return complete;
+}
+
+}  // namespace
+
+void InputScanner::add(std::string_view text) {
+  tail_.append(text);
+  size_t nl = tail_.rfind('\n');
+  if (nl == std::string::npos) return;
+  // Quotes end at their line, so the state after a newline is final.
+  scan_input(st_, tail_.data(), tail_.data() + nl + 1);
+  tail_.erase(0, nl + 1);
+}
+
+bool InputScanner::complete() const {
+  State st = st_;
+  scan_input(st, tail_.data(), tail_.data() + tail_.size());
+  return st.complete && !st.in_comment && !st.in_quote;
+}
+
+void InputScanner::clear() {
+  st_ = State{};
+  tail_.clear();
+}
+
+bool input_complete(std::string_view text) {
+  InputScanner s;
+  s.add(text);
+  return s.complete();
 }
 
 }  // namespace pg::syntax

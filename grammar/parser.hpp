@@ -1,5 +1,6 @@
 // The .pg parser (Boost.Spirit X3 inside; nothing of it leaks out).
 #pragma once
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -27,6 +28,25 @@ bool parse_term(uint32_t file_id, SynTerm& out, support::Diagnostics& diags);
 // "p('a. b" no (unterminated quote).
 // A '.' inside still-open brackets does not count ("prob(0." waits for more).
 bool input_complete(std::string_view text);
+
+// input_complete for text that arrives in pieces (the REPL's lines): the
+// cost of add() is linear in the text added once it holds a newline (a
+// partial last line is scanned again by each complete()).
+class InputScanner {
+ public:
+  void add(std::string_view text);
+  bool complete() const;
+  void clear();
+
+  struct State {
+    int depth = 0;
+    bool complete = false, in_comment = false, in_quote = false;
+  };
+
+ private:
+  State st_;
+  std::string tail_;  // the text after the last newline
+};
 
 // Deepest allowed nesting: brackets ( [ f( (checked before any recursion), and
 // the depth of the built tree (operator chains count: `a & a & ...` with more

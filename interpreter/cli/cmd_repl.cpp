@@ -9,6 +9,7 @@
 #include "cli/repl_session.hpp"
 #include "cli/repl_terminal.hpp"
 #include "grammar/parser.hpp"
+#include "support/utf8.hpp"
 
 namespace pg::cli {
 
@@ -71,11 +72,24 @@ int cmd_repl(const std::vector<std::string>& args) {
 
   int status = kOk;
   std::string buf;
+  syntax::InputScanner scanner;  // completeness of buf, line by line (linear)
   for (;;) {
     std::string line;
     auto st = reader.read(buf.empty() ? "pgolog> " : "   ...> ", line);
     if (st == repl::LineReader::Status::Interrupted) {
       buf.clear();
+      scanner.clear();
+      continue;
+    }
+    if (st == repl::LineReader::Status::Line && support::invalid_utf8_at(line) != std::string::npos) {
+      // A NUL byte or ill-formed UTF-8: the input so far is handled at once,
+      // so the error points at the byte and nothing waits for more lines.
+      buf += line;
+      buf += '\n';
+      reader.add_history(history_entry(buf));
+      if (!session.handle(buf)) status = kFail;
+      buf.clear();
+      scanner.clear();
       continue;
     }
     if (st == repl::LineReader::Status::Eof) {
@@ -96,10 +110,13 @@ int cmd_repl(const std::vector<std::string>& args) {
     }
     buf += line;
     buf += '\n';
-    if (!syntax::input_complete(buf)) continue;
+    scanner.add(line);
+    scanner.add("\n");
+    if (!scanner.complete()) continue;
     reader.add_history(history_entry(buf));
     if (!session.handle(buf)) status = kFail;
     buf.clear();
+    scanner.clear();
     reader.set_completions(session.completion_names());
   }
   std::cout.flush();

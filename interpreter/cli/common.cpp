@@ -5,6 +5,7 @@
 #include <cstdlib>
 
 #include "grammar/parser.hpp"
+#include "support/utf8.hpp"
 
 namespace pg::cli {
 
@@ -67,6 +68,13 @@ void print_runtime_error(const semantics::RuntimeError& e) {
 int parse_options(const std::string& cmd, const std::string& usage, const po::options_description& opts,
                   const po::positional_options_description& pos, const std::vector<std::string>& args,
                   po::variables_map& vm) {
+  // Every argument can reach JSON output (names, formulas as given, file
+  // names): only UTF-8 is accepted.
+  for (size_t i = 0; i < args.size(); ++i)
+    if (size_t bad = support::invalid_utf8_at(args[i]); bad != std::string::npos)
+      return usage_error(cmd, "argument " + std::to_string(i + 1) + " is not valid UTF-8 (" +
+                                  support::describe_byte(args[i], bad) + " at byte " + std::to_string(bad + 1) +
+                                  "): '" + support::quote_prefix(args[i]) + "'");
   // Counts and seeds are unsigned: "-5" would wrap around to 2^64 - 5.
   static const char* const kCounts[] = {"threads", "samples", "seed", "max-steps", "max-configs", "traces", "particles"};
   for (size_t i = 0; i < args.size(); ++i) {

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
@@ -29,6 +30,7 @@
 #include "projection/initial.hpp"
 #include "projection/sampling.hpp"
 #include "support/format.hpp"
+#include "support/utf8.hpp"
 
 #ifndef PGOLOG_VERSION
 #define PGOLOG_VERSION "dev"
@@ -380,6 +382,10 @@ struct Ops {
       return false;
     }
     Num t = v->num;
+    if (!std::isfinite(t.to_double())) {
+      s.error(arg.loc, "time(T) needs a finite number, got " + t.to_string());
+      return false;
+    }
     if (t < s.st_.now) {
       s.error(arg.loc, "time cannot go back: it is t=" + s.st_.now.to_string() + ", and time(" + t.to_string() +
                            ") is earlier");
@@ -978,6 +984,11 @@ bool Session::clauses(uint32_t id) {
 bool Session::handle(const std::string& text) {
   ++input_no_;
   uint32_t id = support::sources().add("<input " + std::to_string(input_no_) + ">", "", text);
+  if (size_t bad = support::invalid_utf8_at(text); bad != std::string::npos) {
+    error(support::sources().get(id).loc_of(bad), text[bad] == '\0' ? "input is not text (contains a NUL byte)"
+                                                                       : "not valid UTF-8 (" + support::describe_byte(text, bad) + ")");
+    return false;
+  }
   SessionState saved = st_;
   bool saved_exact = exact_;
   bool ok = false;

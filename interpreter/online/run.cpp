@@ -180,6 +180,7 @@ RunResult<W> run_sim(semantics::Engine& e, belief::Updater<W>& u, belief::Belief
           if (opt.clock == Clock::Realtime) {
             auto due = wall0 + std::chrono::duration<double>((t - t0).to_double());
             sleep_until_or_interrupt(std::chrono::time_point_cast<std::chrono::steady_clock::duration>(due));
+            if (support::interrupt_signal()) continue;  // ends at the time reached, not at t
           }
           c = next;
           continue;
