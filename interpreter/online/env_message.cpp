@@ -1,5 +1,6 @@
 #include "online/env_message.hpp"
 
+#include <cctype>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
@@ -38,6 +39,33 @@ ast::T json_value_term(const nlohmann::json& v) {
   throw BadValue{"a value must be a string, number, boolean or null"};
 }
 
+// The first integer literal of JSON text `s` (outside strings) that does not
+// fit 64 bits, or "": nlohmann would quietly read it as a double.
+std::string wide_integer(std::string_view s) {
+  for (size_t i = 0; i < s.size(); ++i) {
+    char c = s[i];
+    if (c == '"') {
+      for (++i; i < s.size() && s[i] != '"'; ++i)
+        if (s[i] == '\\') ++i;
+      continue;
+    }
+    if (c != '-' && !(c >= '0' && c <= '9')) continue;
+    size_t b = i;
+    if (s[i] == '-') ++i;
+    size_t d = i;
+    while (i < s.size() && s[i] >= '0' && s[i] <= '9') ++i;
+    bool integral = i == s.size() || (s[i] != '.' && s[i] != 'e' && s[i] != 'E');
+    std::string_view digits = s.substr(d, i - d);
+    while (i < s.size() && (std::isalnum(static_cast<unsigned char>(s[i])) || s[i] == '.' || s[i] == '+' || s[i] == '-')) ++i;
+    if (!integral || digits.empty()) continue;
+    // Larger than 18446744073709551615 (unsigned) or below -9223372036854775808.
+    std::string_view limit = s[b] == '-' ? "9223372036854775808" : "18446744073709551615";
+    if (digits.size() > limit.size() || (digits.size() == limit.size() && digits > limit))
+      return std::string(s.substr(b, i - b));
+  }
+  return "";
+}
+
 }  // namespace
 
 EnvMessage parse_env_message(std::string_view line) {
@@ -52,6 +80,14 @@ EnvMessage parse_env_message(std::string_view line) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(line);
+    std::string wide = wide_integer(line);
+    if (!wide.empty()) {
+      m.why = "the integer " + support::quote_prefix(wide, 40) + " is out of range (64 bits)";
+      return m;
+    }
+  } catch (const nlohmann::json::out_of_range&) {
+    m.why = "a number is out of range";
+    return m;
   } catch (const nlohmann::json::exception&) {
     m.why = "not valid JSON";
     return m;

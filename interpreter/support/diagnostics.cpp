@@ -79,6 +79,26 @@ std::string printable_bytes(std::string_view s) {
   return out;
 }
 
+// A message as shown: each 'quoted' piece longer than 80 bytes cut to a
+// prefix, and the whole at most 1000 bytes (a huge input is never repeated).
+std::string shown_message(const std::string& msg) {
+  std::string out;
+  size_t i = 0;
+  while (i < msg.size()) {
+    size_t q = msg.find('\'', i);
+    size_t close = q == std::string::npos ? std::string::npos : msg.find('\'', q + 1);
+    if (close == std::string::npos) {
+      out.append(msg, i, std::string::npos);
+      break;
+    }
+    out.append(msg, i, q + 1 - i);
+    out += quote_prefix(std::string_view(msg).substr(q + 1, close - q - 1), 80);
+    out += '\'';
+    i = close + 1;
+  }
+  return quote_prefix(out, 1000);
+}
+
 }  // namespace
 
 std::string render(const Diagnostic& d, bool colour) {
@@ -90,7 +110,7 @@ std::string render(const Diagnostic& d, bool colour) {
   if (d.loc.known() && d.loc.file <= sources().size()) {
     const SourceFile& f = sources().get(d.loc.file);
     out += bold + f.name + ":" + std::to_string(d.loc.line) + ":" + std::to_string(d.loc.col) + ":" + off + " ";
-    out += std::string(c_on) + label + ":" + off + " " + d.message + "\n";
+    out += std::string(c_on) + label + ":" + off + " " + shown_message(d.message) + "\n";
     // A long line is shown as a window of at most kShownLine bytes around
     // the column, its cut ends marked "..."; bytes that are not printable
     // UTF-8 text are shown as '?', one for one, so that the caret stays aligned.
@@ -113,7 +133,7 @@ std::string render(const Diagnostic& d, bool colour) {
     out += off;
     out += "\n";
   } else {
-    out += std::string("pgolog: ") + c_on + label + ":" + off + " " + d.message + "\n";
+    out += std::string("pgolog: ") + c_on + label + ":" + off + " " + shown_message(d.message) + "\n";
   }
   return out;
 }
