@@ -20,9 +20,22 @@ if(PGOLOG_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# libFuzzer targets (tests/fuzz, docs/fuzzing.md): clang only, everything
+# instrumented for coverage and built with ASan + UBSan.
+option(PGOLOG_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; use a build directory of its own)" OFF)
+if(PGOLOG_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "PGOLOG_FUZZ needs clang: -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion)
-# GCC 12 reports a false -Wrestrict inside libstdc++ string code (GCC bug 105329).
-add_compile_options(-Wno-restrict)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # GCC 12 reports a false -Wrestrict inside libstdc++ string code (GCC bug 105329).
+  add_compile_options(-Wno-restrict)
+endif()
 
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 find_package(nlohmann_json REQUIRED)
@@ -71,3 +84,6 @@ target_compile_definitions(pgolog PRIVATE PGOLOG_VERSION="${PROJECT_VERSION}")
 
 enable_testing()
 add_subdirectory(tests)
+if(PGOLOG_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()

@@ -113,7 +113,7 @@ int cmd_project(const std::vector<std::string>& args) {
   try {
     bool draw_priors = vm.count("samples") && !closed && d.initial_beliefs.empty() && !vm.count("traces");
     std::vector<std::pair<support::Num, semantics::State>> init;
-    if (!draw_priors) init = projection::initial_situations(e);
+    if (!draw_priors) init = projection::initial_situations(e, lim.max_configs);
     ast::T mainp = ast::atom(main);
     ast::T prog = d.has_processes() ? ast::compound("withPol", {ast::atom(ast::names().kernel), mainp}) : mainp;
     Report r;

@@ -353,6 +353,11 @@ struct Loader {
         diags.error(s.args[0].loc, "cannot include '" + path.string() + "': it is a directory");
         return;
       }
+      if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec)) {
+        // A device or FIFO (/dev/zero, /dev/stdin) would never end or block.
+        diags.error(s.args[0].loc, "cannot include '" + path.string() + "': not a regular file");
+        return;
+      }
       std::string canon = std::filesystem::weakly_canonical(path, ec).string();
       if (!ec && !d.files.insert(canon).second) return;  // already read
       std::ifstream in(path, std::ios::binary);

@@ -4,14 +4,15 @@
 
 namespace pg::projection {
 
-std::vector<std::pair<Num, State>> initial_situations(semantics::Engine& e) {
-  auto states = e.initial_states();
+std::vector<std::pair<Num, State>> initial_situations(semantics::Engine& e, std::optional<uint64_t> max) {
+  auto states = e.initial_states(max);
   const auto& d = e.domain();
   for (auto& [prog, loc] : d.initial_beliefs) {
     PlainStepper st(e);
     std::vector<Start> starts;
     for (auto& [w, s] : states) starts.push_back(Start{w, Config{prog, s, nullptr, 0}});
     Limits lim;
+    lim.max_configs = max;
     Outcome<support::Rational> o = project_exact<support::Rational>(st, starts, lim);
     if (o.error) throw semantics::RuntimeError{o.error_loc.known() ? o.error_loc : loc, "in initial_belief: " + o.error_message};
     if (o.final == 0) throw semantics::RuntimeError{loc, "initial_belief program has no final run: the prior is empty"};

@@ -1,6 +1,7 @@
 // The initial situations of a domain: every combination of the `initially`
 // priors, conditioned and transformed by `initial_belief(P)` if present.
 #pragma once
+#include <optional>
 #include <vector>
 
 #include "projection/exact.hpp"
@@ -8,7 +9,8 @@
 namespace pg::projection {
 
 // Weighted initial states (weights sum to 1). Throws semantics::RuntimeError
-// when initial_belief(P) fails or leaves no final run.
-std::vector<std::pair<Num, State>> initial_situations(semantics::Engine& e);
+// when initial_belief(P) fails or leaves no final run, and when there are
+// more than `max` of them (counted while they are enumerated: --max-configs).
+std::vector<std::pair<Num, State>> initial_situations(semantics::Engine& e, std::optional<uint64_t> max = std::nullopt);
 
 }  // namespace pg::projection

@@ -855,7 +855,7 @@ void Engine::turn_rec(T p, State s, int depth, bool not_final, Turn& r) {
 
 // ---------------------------------------------------------------- initial states
 
-std::vector<std::pair<Num, State>> Engine::initial_states() {
+std::vector<std::pair<Num, State>> Engine::initial_states(std::optional<uint64_t> max) {
   std::vector<std::pair<Num, std::vector<std::pair<T, T>>>> acc{{Num(1), {}}};
   for (auto& in : d_.inits) {
     Num total(0);
@@ -869,6 +869,10 @@ std::vector<std::pair<Num, State>> Engine::initial_states() {
         auto kv2 = kv;
         kv2.push_back({key, value_at(v, s0, nullptr)});
         next.push_back({w * (wv / total), std::move(kv2)});
+        if (max && next.size() > *max)  // counted while enumerating, before memory runs out
+          throw RuntimeError{in.loc, "more than " + std::to_string(*max) +
+                                         " initial situations (the combinations of the initially priors, up to "
+                                         "this one; the limit is --max-configs)"};
       }
     acc = std::move(next);
   }

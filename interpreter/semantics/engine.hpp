@@ -89,7 +89,8 @@ class Engine {
   T expand_call(T call);
 
   // Initial state from the `initially` clauses: every combination, weighted.
-  std::vector<std::pair<Num, State>> initial_states();
+  // More than `max` combinations is a RuntimeError at the initially clause.
+  std::vector<std::pair<Num, State>> initial_states(std::optional<uint64_t> max = std::nullopt);
   // One initial state drawn from the independent `initially` priors, with
   // `u01` giving uniform numbers in [0,1) (for sampling without enumerating
   // the product of the priors).

@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets (clang, ASan + UBSan, build dir build-fuzz/)
+# and runs each for SECONDS (default 60). Usage:
+#   scripts/fuzz.sh [SECONDS-PER-TARGET] [TARGET...]
+# Targets: fuzz_check fuzz_project fuzz_env_line fuzz_repl_input (default all).
+# The corpus grows in build-fuzz/corpus/TARGET across runs (seeded from
+# programs/, tests/ and stdlib/); crashing inputs are written to
+# build-fuzz/crashes/ and the script exits 1. See docs/fuzzing.md.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+secs=${1:-60}
+shift || true
+targets=("$@")
+[ ${#targets[@]} -eq 0 ] && targets=(fuzz_check fuzz_project fuzz_env_line fuzz_repl_input)
+dir=build-fuzz
+cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_COMPILER=clang++ "-DCMAKE_CXX_FLAGS=-O1" \
+      -DPGOLOG_FUZZ=ON > /dev/null
+cmake --build "$dir" -j 2 --target "${targets[@]}"
+
+seed() {  # seed DIR: the .pg sources of the repository
+  mkdir -p "$1"
+  find programs tests stdlib -name '*.pg' -size -8k | while read -r f; do
+    cp "$f" "$1/$(echo "$f" | tr '/' '_')"
+  done
+}
+seed_env() {  # seed DIR: protocol lines (the first byte picks the chunk size)
+  mkdir -p "$1"
+  printf '%s\n' '{"type":"reply","id":"inspect","value":"ok"}' '{"type":"time","t":12.5}' > "$1/ok"
+  printf '%s\n' '{"type":"time","t":18446744073709551615}' '{"type":"reply","id":"x","value":null}' > "$1/wide"
+  printf '\x07%s\n\n%s' '{"type":"reply","id":"fork","value":true}' '{"type":"time","t":1e3}' > "$1/chunks"
+}
+
+failed=0
+mkdir -p "$dir/crashes"
+for t in "${targets[@]}"; do
+  corpus="$dir/corpus/$t"
+  seeds="$dir/seeds/$t"
+  mkdir -p "$corpus"
+  if [ ! -d "$seeds" ]; then
+    if [ "$t" = fuzz_env_line ]; then seed_env "$seeds"; else seed "$seeds"; fi
+  fi
+  dict=()
+  [ "$t" != fuzz_env_line ] && dict=(-dict=tests/fuzz/pgolog.dict)
+  log="$dir/$t.log"
+  set +e
+  ASAN_OPTIONS=detect_leaks=0:allocator_may_return_null=1 UBSAN_OPTIONS=print_stacktrace=1 \
+    "$dir/$t" -max_total_time="$secs" -max_len=4096 -timeout=20 -rss_limit_mb=3072 -print_final_stats=1 \
+    -artifact_prefix="$dir/crashes/$t-" "${dict[@]}" "$corpus" "$seeds" > "$log" 2>&1
+  rc=$?
+  set -e
+  execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo "?")
+  if [ $rc -ne 0 ]; then
+    failed=1
+    echo "$t: FAILED (exit $rc) after $execs executions; see $log and $dir/crashes/"
+    grep -m5 -E 'ERROR|SUMMARY|runtime error|deadly signal' "$log" || true
+  else
+    echo "$t: $execs executions in $secs s, no crash"
+  fi
+done
+exit $failed
