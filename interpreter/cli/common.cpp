@@ -4,6 +4,7 @@
 
 #include <cstdlib>
 
+#include "cli/memory_limit.hpp"
 #include "grammar/parser.hpp"
 #include "support/utf8.hpp"
 
@@ -91,14 +92,22 @@ int parse_options(const std::string& cmd, const std::string& usage, const po::op
         return usage_error(cmd, opt + " needs a non-negative integer, got '" + value + "'");
     }
   }
+  // Every command takes --max-memory (memory_limit.hpp).
+  po::options_description common;
+  common.add_options()("max-memory", po::value<std::string>(),
+                       "memory ceiling, e.g. 4G or 512M (default: 3/4 of physical memory); exhausting it is a clear "
+                       "'out of memory' error instead of the OS killing pgolog");
+  po::options_description all;
+  all.add(opts).add(common);
   try {
     // No abbreviations: "--hor" is not silently "--horizon".
     int style = po::command_line_style::default_style & ~po::command_line_style::allow_guessing;
-    po::store(po::command_line_parser(args).options(opts).positional(pos).style(style).run(), vm);
+    po::store(po::command_line_parser(args).options(all).positional(pos).style(style).run(), vm);
     if (vm.count("help")) {
       po::options_description visible("Options");  // without the positional FILE
       for (auto& o : opts.options())
         if (o->long_name() != "file") visible.add(o);
+      for (auto& o : common.options()) visible.add(o);
       std::cout << "Usage: pgolog " << cmd << " " << usage << "\n\n" << visible << "\n";
       return kOk;
     }
@@ -106,6 +115,13 @@ int parse_options(const std::string& cmd, const std::string& usage, const po::op
   } catch (const po::error& e) {
     return usage_error(cmd, e.what());
   }
+  uint64_t ceiling = default_memory_ceiling();
+  if (vm.count("max-memory")) {
+    auto size = parse_size(vm["max-memory"].as<std::string>());
+    if (!size) return usage_error(cmd, "--max-memory needs a size such as 4G, 512M or 100000K");
+    ceiling = *size;
+  }
+  apply_memory_ceiling(ceiling);
   return -1;
 }
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "cli/common.hpp"
+#include "cli/memory_limit.hpp"
 
 namespace {
 
@@ -58,7 +59,9 @@ void* thread_main(void* p) {
   try {
     a->rc = real_main(a->argv);
   } catch (const std::bad_alloc&) {
-    std::cerr << "pgolog: error: out of memory (try --max-configs N to stop earlier, or --samples N)\n";
+    std::string ceiling = pg::cli::memory_ceiling_text();
+    std::cerr << "pgolog: error: out of memory" << (ceiling.empty() ? "" : " (the memory ceiling is " + ceiling + ", --max-memory SIZE)")
+              << "; try --max-configs N to stop earlier, or --samples N\n";
     a->rc = 1;
   } catch (const pg::semantics::RuntimeError& e) {
     pg::cli::print_runtime_error(e);

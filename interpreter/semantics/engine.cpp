@@ -20,8 +20,18 @@ T bool_atom(bool b) { return b ? names().t_true : names().t_false; }
 // [H | R], written H when R is nil: [H] and H have the same turns and Final
 // (up to one silent step), and without this a while loop at the end of a
 // sequence would nest one level deeper on every iteration ([[[P, W]]]).
+//
+// A head that is itself a sequence [X | Y] is spliced in: [X | seq(Y, R)]
+// (sequencing is associative). Otherwise a recursion such as
+// proc(p(N), [a, p(N-1), b]) nests sequences N deep to the left, and turn and
+// Final walk that whole nesting at every step: time cubic in N. Splicing
+// costs the head's spine once; the result's head is then never a sequence.
 T seq(T h, T rest) {
   if (rest->op == Op::Nil) return h;
+  if (h->op == Op::Cons) {
+    T a[2] = {h->arg(0), h->arg(1)->op == Op::Nil ? rest : seq(h->arg(1), rest)};
+    return ast::compound(names().cons, a);
+  }
   T a[2] = {h, rest};
   return ast::compound(names().cons, a);
 }
