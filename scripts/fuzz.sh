@@ -44,7 +44,7 @@ for t in "${targets[@]}"; do
   log="$dir/$t.log"
   set +e
   ASAN_OPTIONS=detect_leaks=0:allocator_may_return_null=1 UBSAN_OPTIONS=print_stacktrace=1 \
-    "$dir/$t" -max_total_time="$secs" -max_len=4096 -timeout=20 -rss_limit_mb=3072 -print_final_stats=1 \
+    "$dir/tests/fuzz/$t" -max_total_time="$secs" -max_len=4096 -timeout=20 -rss_limit_mb=3072 -print_final_stats=1 \
     -artifact_prefix="$dir/crashes/$t-" "${dict[@]}" "$corpus" "$seeds" > "$log" 2>&1
   rc=$?
   set -e

@@ -21,6 +21,6 @@ void apply_memory_ceiling(uint64_t bytes);
 // The ceiling applied ("" when none): "18 GiB", for the out-of-memory message.
 std::string memory_ceiling_text();
 
-inline constexpr uint64_t kReservedSlack = uint64_t(4) << 30;
+inline constexpr uint64_t kReservedSlack = uint64_t(3) << 29;  // 1.5 GiB
 
 }  // namespace pg::cli
