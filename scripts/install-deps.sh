@@ -3,7 +3,7 @@
 # Idempotent: installs nothing when everything is there.
 set -euo pipefail
 pkgs=(g++ cmake ninja-build ccache python3 libboost-dev libboost-program-options-dev
-      catch2 nlohmann-json3-dev libfmt-dev libedit-dev tmux)
+      catch2 nlohmann-json3-dev libfmt-dev libedit-dev tmux clang)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -54,6 +54,17 @@ bool values_equal(T a, T b) {
 }
 }  // namespace
 
+// Where a too-deep recursion is reported: a call built at run time (p(N-1)
+// with N bound) has no location of its own, so the procedure it calls
+// names the place (STYLE.md rule 11).
+support::Loc Engine::recursion_loc(T p) const {
+  support::Loc l = ast::loc_of(p);
+  if (l.known()) return l;
+  if (p->is_atom() || p->is_compound())
+    if (const domain::ProcDecl* pd = d_.proc(p->name, p->arity)) return pd->loc;
+  return l;
+}
+
 void Engine::fail(T at, const std::string& msg) const {
   throw RuntimeError{at ? ast::loc_of(at) : support::Loc{}, msg};
 }
@@ -577,8 +588,9 @@ bool Engine::final(T prog, State s) { return final_rec(prog, s, 0); }
 
 bool Engine::final_rec(T p, State s, int depth) {
   if (depth > kMaxRecursion)
-    fail(p, "no progress: '" + show(p).substr(0, 60) + "' recurses more than " + std::to_string(kMaxRecursion) +
-                " levels without an action (a recursive procedure with no action in it?)");
+    throw RuntimeError{recursion_loc(p), "no progress: '" + show(p).substr(0, 60) + "' recurses more than " +
+                                             std::to_string(kMaxRecursion) +
+                                             " levels without an action (a recursive procedure with no action in it?)"};
   switch (p->op) {
     case Op::Nil:
     case Op::Print:
@@ -682,7 +694,8 @@ Turn Engine::turn(T prog, State s) {
 // parallel programs rewrite their part's result in place.
 void Engine::turn_rec(T p, State s, int depth, bool not_final, Turn& r) {
   if (depth > kMaxRecursion)
-    fail(p, "no progress: program nested more than " + std::to_string(kMaxRecursion) + " levels deep");
+    throw RuntimeError{recursion_loc(p), "no progress: program nested more than " + std::to_string(kMaxRecursion) +
+                                             " levels deep"};
   const Names& n = names();
   // Sequences and conc decide Final from their parts below (the same
   // evaluations in the same order as Final of the whole, without repeating

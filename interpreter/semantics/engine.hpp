@@ -96,6 +96,8 @@ class Engine {
   // the product of the priors).
   State sample_initial_state(const std::function<double()>& u01);
 
+  // The location for a "recurses more than ..." error at p.
+  support::Loc recursion_loc(T p) const;
   [[noreturn]] void fail(T at, const std::string& msg) const;
 
   // Drops cached expansions that mention terms a collection is about to free
