@@ -4,7 +4,9 @@
 
 #include <cstdlib>
 
+#include "cli/memory_limit.hpp"
 #include "grammar/parser.hpp"
+#include "support/utf8.hpp"
 
 namespace pg::cli {
 
@@ -74,6 +76,13 @@ void print_runtime_error(const semantics::RuntimeError& e) {
 int parse_options(const std::string& cmd, const std::string& usage, const po::options_description& opts,
                   const po::positional_options_description& pos, const std::vector<std::string>& args,
                   po::variables_map& vm) {
+  // Every argument can reach JSON output (names, formulas as given, file
+  // names): only UTF-8 is accepted.
+  for (size_t i = 0; i < args.size(); ++i)
+    if (size_t bad = support::invalid_utf8_at(args[i]); bad != std::string::npos)
+      return usage_error(cmd, "argument " + std::to_string(i + 1) + " is not valid UTF-8 (" +
+                                  support::describe_byte(args[i], bad) + " at byte " + std::to_string(bad + 1) +
+                                  "): '" + support::quote_prefix(args[i]) + "'");
   // Counts and seeds are unsigned: "-5" would wrap around to 2^64 - 5.
   static const char* const kCounts[] = {"threads", "samples", "seed", "max-steps", "max-configs", "traces", "particles"};
   for (size_t i = 0; i < args.size(); ++i) {
@@ -90,14 +99,22 @@ int parse_options(const std::string& cmd, const std::string& usage, const po::op
         return usage_error(cmd, opt + " needs a non-negative integer, got '" + value + "'");
     }
   }
+  // Every command takes --max-memory (memory_limit.hpp).
+  po::options_description common;
+  common.add_options()("max-memory", po::value<std::string>(),
+                       "memory ceiling, e.g. 4G or 512M (default: 3/4 of physical memory); exhausting it is a clear "
+                       "'out of memory' error instead of the OS killing pgolog");
+  po::options_description all;
+  all.add(opts).add(common);
   try {
     // No abbreviations: "--hor" is not silently "--horizon".
     int style = po::command_line_style::default_style & ~po::command_line_style::allow_guessing;
-    po::store(po::command_line_parser(args).options(opts).positional(pos).style(style).run(), vm);
+    po::store(po::command_line_parser(args).options(all).positional(pos).style(style).run(), vm);
     if (vm.count("help")) {
       po::options_description visible("Options");  // without the positional FILE
       for (auto& o : opts.options())
         if (o->long_name() != "file") visible.add(o);
+      for (auto& o : common.options()) visible.add(o);
       std::cout << "Usage: pgolog " << cmd << " " << usage << "\n\n" << visible << "\n";
       return kOk;
     }
@@ -105,6 +122,13 @@ int parse_options(const std::string& cmd, const std::string& usage, const po::op
   } catch (const po::error& e) {
     return usage_error(cmd, e.what());
   }
+  uint64_t ceiling = default_memory_ceiling();
+  if (vm.count("max-memory")) {
+    auto size = parse_size(vm["max-memory"].as<std::string>());
+    if (!size) return usage_error(cmd, "--max-memory needs a size such as 4G, 512M or 100000K");
+    ceiling = *size;
+  }
+  apply_memory_ceiling(ceiling);
   return -1;
 }
 

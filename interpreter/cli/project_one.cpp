@@ -36,7 +36,7 @@ ProjectResult project_one(const domain::Domain& d, const std::string& main,
   semantics::Engine e(d);
   bool draw_priors = o.samples && !closed && d.initial_beliefs.empty() && !o.traces;
   std::vector<std::pair<support::Num, semantics::State>> init;
-  if (!draw_priors) init = projection::initial_situations(e);
+  if (!draw_priors) init = projection::initial_situations(e, lim.max_configs);
   res.nstarts = draw_priors ? 0 : init.size();
   ast::T mainp = ast::atom(main);
   ast::T prog = d.has_processes() ? ast::compound("withPol", {ast::atom(ast::names().kernel), mainp}) : mainp;

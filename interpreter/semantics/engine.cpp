@@ -20,8 +20,18 @@ T bool_atom(bool b) { return b ? names().t_true : names().t_false; }
 // [H | R], written H when R is nil: [H] and H have the same turns and Final
 // (up to one silent step), and without this a while loop at the end of a
 // sequence would nest one level deeper on every iteration ([[[P, W]]]).
+//
+// A head that is itself a sequence [X | Y] is spliced in: [X | seq(Y, R)]
+// (sequencing is associative). Otherwise a recursion such as
+// proc(p(N), [a, p(N-1), b]) nests sequences N deep to the left, and turn and
+// Final walk that whole nesting at every step: time cubic in N. Splicing
+// costs the head's spine once; the result's head is then never a sequence.
 T seq(T h, T rest) {
   if (rest->op == Op::Nil) return h;
+  if (h->op == Op::Cons) {
+    T a[2] = {h->arg(0), h->arg(1)->op == Op::Nil ? rest : seq(h->arg(1), rest)};
+    return ast::compound(names().cons, a);
+  }
   T a[2] = {h, rest};
   return ast::compound(names().cons, a);
 }
@@ -43,6 +53,17 @@ bool values_equal(T a, T b) {
   return false;
 }
 }  // namespace
+
+// Where a too-deep recursion is reported: a call built at run time (p(N-1)
+// with N bound) has no location of its own, so the procedure it calls
+// names the place (STYLE.md rule 11).
+support::Loc Engine::recursion_loc(T p) const {
+  support::Loc l = ast::loc_of(p);
+  if (l.known()) return l;
+  if (p->is_atom() || p->is_compound())
+    if (const domain::ProcDecl* pd = d_.proc(p->name, p->arity)) return pd->loc;
+  return l;
+}
 
 void Engine::fail(T at, const std::string& msg) const {
   throw RuntimeError{at ? ast::loc_of(at) : support::Loc{}, msg};
@@ -567,8 +588,9 @@ bool Engine::final(T prog, State s) { return final_rec(prog, s, 0); }
 
 bool Engine::final_rec(T p, State s, int depth) {
   if (depth > kMaxRecursion)
-    fail(p, "no progress: '" + show(p).substr(0, 60) + "' recurses more than " + std::to_string(kMaxRecursion) +
-                " levels without an action (a recursive procedure with no action in it?)");
+    throw RuntimeError{recursion_loc(p), "no progress: '" + show(p).substr(0, 60) + "' recurses more than " +
+                                             std::to_string(kMaxRecursion) +
+                                             " levels without an action (a recursive procedure with no action in it?)"};
   switch (p->op) {
     case Op::Nil:
     case Op::Print:
@@ -672,7 +694,8 @@ Turn Engine::turn(T prog, State s) {
 // parallel programs rewrite their part's result in place.
 void Engine::turn_rec(T p, State s, int depth, bool not_final, Turn& r) {
   if (depth > kMaxRecursion)
-    fail(p, "no progress: program nested more than " + std::to_string(kMaxRecursion) + " levels deep");
+    throw RuntimeError{recursion_loc(p), "no progress: program nested more than " + std::to_string(kMaxRecursion) +
+                                             " levels deep"};
   const Names& n = names();
   // Sequences and conc decide Final from their parts below (the same
   // evaluations in the same order as Final of the whole, without repeating
@@ -855,7 +878,7 @@ void Engine::turn_rec(T p, State s, int depth, bool not_final, Turn& r) {
 
 // ---------------------------------------------------------------- initial states
 
-std::vector<std::pair<Num, State>> Engine::initial_states() {
+std::vector<std::pair<Num, State>> Engine::initial_states(std::optional<uint64_t> max) {
   std::vector<std::pair<Num, std::vector<std::pair<T, T>>>> acc{{Num(1), {}}};
   for (auto& in : d_.inits) {
     Num total(0);
@@ -869,6 +892,10 @@ std::vector<std::pair<Num, State>> Engine::initial_states() {
         auto kv2 = kv;
         kv2.push_back({key, value_at(v, s0, nullptr)});
         next.push_back({w * (wv / total), std::move(kv2)});
+        if (max && next.size() > *max)  // counted while enumerating, before memory runs out
+          throw RuntimeError{in.loc, "more than " + std::to_string(*max) +
+                                         " initial situations (the combinations of the initially priors, up to "
+                                         "this one; the limit is --max-configs)"};
       }
     acc = std::move(next);
   }

@@ -89,12 +89,15 @@ class Engine {
   T expand_call(T call);
 
   // Initial state from the `initially` clauses: every combination, weighted.
-  std::vector<std::pair<Num, State>> initial_states();
+  // More than `max` combinations is a RuntimeError at the initially clause.
+  std::vector<std::pair<Num, State>> initial_states(std::optional<uint64_t> max = std::nullopt);
   // One initial state drawn from the independent `initially` priors, with
   // `u01` giving uniform numbers in [0,1) (for sampling without enumerating
   // the product of the priors).
   State sample_initial_state(const std::function<double()>& u01);
 
+  // The location for a "recurses more than ..." error at p.
+  support::Loc recursion_loc(T p) const;
   [[noreturn]] void fail(T at, const std::string& msg) const;
 
   // Drops cached expansions that mention terms a collection is about to free
