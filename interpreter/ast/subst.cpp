@@ -5,11 +5,12 @@
 namespace pg::ast {
 namespace {
 
-// Binder positions: let(X = E, P), foreach(X : D, P), some(X : D, F), all(X : D, F), some(X, F).
+// Binder positions: let(X = E, P), foreach(X : D, P), pickBest(X : D, P), some(X : D, F), all(X : D, F), some(X, F).
 // Returns the bound variable or 0 (and whether the first arg holds an expression to substitute).
 bool binder(T t, Sym& v) {
   if (t->kind != Kind::Compound || t->arity != 2) return false;
-  if (t->op != Op::Let && t->op != Op::Foreach && t->op != Op::Some && t->op != Op::All) return false;
+  if (t->op != Op::Let && t->op != Op::Foreach && t->op != Op::PickBest && t->op != Op::Some && t->op != Op::All)
+    return false;
   T a = t->arg(0);
   if (a->is_var()) {
     v = a->name;

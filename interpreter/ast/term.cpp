@@ -292,6 +292,7 @@ const Names& names() {
     r.some = sym("some");
     r.all = sym("all");
     r.withpol = sym("withPol");
+    r.solving = sym("$solving");
     return r;
   }();
   static bool terms_done = false;
@@ -332,6 +333,7 @@ Op classify(Kind kind, Sym name, size_t arity) {
       if (s == "tUpdate") return Op::TUpdate;
       if (s == "set") return Op::SetF;
       if (s == "clip") return Op::ClipF;
+      if (s == "ndet") return Op::Ndet;
       break;
     case 2:
       if (s == ".") return Op::Cons;
@@ -364,10 +366,14 @@ Op classify(Kind kind, Sym name, size_t arity) {
       if (s == "send") return Op::Send;
       if (s == "reply") return Op::Reply;
       if (s == "assign") return Op::AssignF;
+      if (s == "ndet") return Op::Ndet;
+      if (s == "pickBest") return Op::PickBest;
       break;
     case 3:
       if (s == "if") return Op::If;
       if (s == "prob") return Op::Prob;
+      if (s == "solve") return Op::Solve;
+      if (s == "$solving") return Op::Solving;
       break;
     default:
       break;

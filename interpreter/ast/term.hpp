@@ -29,6 +29,9 @@ enum class Op : uint8_t {
   User,
   // programs
   Nil, Cons, Test, If, While, Prob, WithPol, Conc, Let, Foreach, Print,
+  // decision-theoretic choice (LANGUAGE.md §8): solve(P, H, U); the running
+  // solve '$solving'(P, HorizonEnd, U); the choice points ndet and pickBest
+  Solve, Solving, Ndet, PickBest,
   // formulas
   True, False, And, Or, Neg, Implies, Equiv, Eq, Neq, Lt, Le, Gt, Ge, Some, All, Bel, BTest,
   // arithmetic
@@ -112,7 +115,7 @@ bool list_elems(T t, std::vector<T>& out);
 struct Names {
   Sym nil, cons, true_, false_, start, reg, fork, question, colon, assign;
   Sym send, reply, tupdate, tosshead, tosstail, set, clip, assign_act;
-  Sym main, kernel, kernel_dispatch, bel, btest, some, all, withpol;
+  Sym main, kernel, kernel_dispatch, bel, btest, some, all, withpol, solving;
   T t_nil, t_true, t_false, t_start, t_tosshead, t_tosstail;
 };
 const Names& names();

@@ -140,6 +140,11 @@ void Updater<W>::advance_entry(const Entry<W>& en, const Num& t, std::vector<Ent
         }
         continue;
       }
+      if (tr.kind == TurnKind::Choice) {
+        e_.set_belief(saved);
+        throw RuntimeError{ast::loc_of(tr.choice), "the choice point '" + ast::show(tr.choice).substr(0, 60) +
+                                                       "' is in a process model: only the controller's solve decides choices"};
+      }
       if (tr.kind == TurnKind::Done || (tr.kind == TurnKind::Wait && (!tr.wake || t < *tr.wake))) {
         out.push_back(Entry<W>{semantics::with_start(it.s, t), it.p, it.w});
         break;

@@ -384,6 +384,38 @@ struct Checker {
       any_term(t.args[0], sc);
       return;
     }
+    if (n == "solve" && ar == 3) {  // LANGUAGE.md §8; where it may appear: solve_check.cpp
+      program(t.args[0], sc);
+      auto h = const_number(t.args[1]);
+      if (h && h->sign() < 0) err(t.args[1], "the horizon " + text(t.args[1]) + " of 'solve' must be >= 0");
+      if (!h) test_value(t.args[1], sc);
+      bool saved = rp;
+      rp = false;  // U is evaluated in each hypothesised world state, like a query
+      if (is_formula_syn(t.args[2]) || (fluent_of(t.args[2]) && fluent_of(t.args[2])->type == FluentType::Bool))
+        err(t.args[2], "the utility " + q(text(t.args[2])) + " of 'solve' must be a numeric expression, not a formula");
+      else
+        value(t.args[2], sc);
+      rp = saved;
+      return;
+    }
+    if (n == "ndet" && (ar == 1 || ar == 2)) {
+      if (ar == 1 && t.args[0].kind != SynKind::List) return err(t.args[0], "expected ndet([P1, ..., Pn]) or ndet(P1, P2)");
+      if (ar == 1 && t.args[0].args.empty()) return err(t, "'ndet' needs at least one option");
+      for (auto& a : ar == 1 ? t.args[0].args : t.args) program(a, sc);
+      return;
+    }
+    if (n == "pickBest" && ar == 2) {
+      const SynTerm& b = t.args[0];
+      if (!is_op(b, ":", 2) || b.args[0].kind != SynKind::Var) {
+        err(b, "expected 'pickBest(X : Domain, Program)'");
+        return;
+      }
+      domain_ref(b.args[1], sc);
+      Scope inner = sc;
+      inner.push_back(b.args[0].name);
+      program(t.args[1], inner);
+      return;
+    }
     if (n == ":=" && ar == 2) {
       err(t, "':=' is only allowed in the effect list of an action declaration; in a program use assign(F, V)");
       return;
@@ -640,7 +672,7 @@ struct Checker {
 
 void collect_belief_use(const Domain& d, T t, std::unordered_set<T>& seen, bool& found) {
   if (found || !seen.insert(t).second) return;
-  if (t->op == ast::Op::Bel || t->op == ast::Op::BTest) {
+  if (t->op == ast::Op::Bel || t->op == ast::Op::BTest || t->op == ast::Op::Solve) {  // solve decides from beliefs
     found = true;
     return;
   }
@@ -681,6 +713,7 @@ void check_domain(const Domain& d, support::Diagnostics& diags, const CheckOptio
     if (opt.require_main) diags.error({}, "no main program: define proc(" + opt.main + ", ...) or give --main NAME");
     return;
   }
+  check_solve(d, opt.main, diags);
   bool rp = opt.rp == CheckOptions::Rp::On ||
             (opt.rp == CheckOptions::Rp::Auto && (d.has_processes() || uses_belief(d, opt.main))) ||
             (opt.rp == CheckOptions::Rp::Belief && uses_belief(d, opt.main));
@@ -705,6 +738,7 @@ void check_expression(const Domain& d, const SynTerm& t, support::Diagnostics& d
 void check_program_term(const Domain& d, const SynTerm& t, bool rp, support::Diagnostics& diags) {
   Checker c{d, diags, false, "", {}};
   c.program(t, {});
+  check_solve_program(d, t, diags);
   if (rp) {
     support::Diagnostics tmp;
     Checker r{d, tmp, true, "GOLOG_rp program", {}};

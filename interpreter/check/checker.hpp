@@ -26,7 +26,14 @@ void check_expression(const domain::Domain& d, const syntax::SynTerm& t, support
 // Checks a program given outside the files (REPL project(P) / run(P)); rp = GOLOG_rp restrictions.
 void check_program_term(const domain::Domain& d, const syntax::SynTerm& t, bool rp, support::Diagnostics& diags);
 
-// Whether the procedure `main` (transitively) uses bel or btest.
+// Where solve and its choice points may appear (solve_check.cpp): a choice
+// point only inside a solve, solves not nested, no bel/btest in a utility.
+// From `main` (through the procedures it calls) and the process models.
+void check_solve(const domain::Domain& d, const std::string& main, support::Diagnostics& diags);
+// The same for one program given outside the files.
+void check_solve_program(const domain::Domain& d, const syntax::SynTerm& t, support::Diagnostics& diags);
+
+// Whether the procedure `main` (transitively) uses bel, btest or solve.
 bool uses_belief(const domain::Domain& d, const std::string& main);
 
 // True when `t` denotes a formula (probability query) rather than a number.

@@ -33,7 +33,7 @@ int cmd_project(const std::vector<std::string>& args) {
       ("seed", po::value<uint64_t>(), "random seed for --samples (default: from the clock; always printed)")
       ("threads", po::value<unsigned>()->default_value(1), "worker threads, 1 to 256: for --samples, or for exact projection one initial situation per task (same result for any K)")
       ("traces", po::value<size_t>(), "also print the K most probable runs, action by action")
-      ("max-configs", po::value<uint64_t>(), "stop with an error once N configurations are live")
+      ("max-configs", po::value<uint64_t>(), "stop with an error once N configurations are live, or (solve) after N decision nodes (default 1000000)")
       ("no-merge", "enumerate runs without merging equal configurations (the naive method)")
       ("stats", "print configurations, transitions, merges, peak configurations, peak memory, seconds")
       ("format", po::value<std::string>()->default_value("text"), "output format: text or json")
@@ -109,6 +109,17 @@ int cmd_project(const std::vector<std::string>& args) {
       if (secs > 10 && secs < 12.5)
         std::cerr << "\npgolog project: note: if the program can loop forever, give --horizon T or --max-steps N (Ctrl-C stops)\n";
     };
+  bool solve_noted = false;
+  lim.on_solve_progress = [&](uint64_t nodes, uint64_t hits, double secs) {
+    if (tty) {
+      std::cerr << fmt::format("\rsolving: {} decision nodes, {} memo hits, {:.0f} s   ", nodes, hits, secs);
+      progress_shown = true;
+    } else if (secs > 10 && !solve_noted) {
+      solve_noted = true;
+      std::cerr << "pgolog project: note: still solving after 10 s (" << nodes
+                << " decision nodes); a shorter solve horizon, or --max-configs N, bounds it\n";
+    }
+  };
   semantics::Engine e(d);
   try {
     bool draw_priors = vm.count("samples") && !closed && d.initial_beliefs.empty() && !vm.count("traces");

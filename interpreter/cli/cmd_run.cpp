@@ -125,6 +125,7 @@ int cmd_run(const std::vector<std::string>& args) {
       ("watch", po::value<std::vector<std::string>>(), "print bel(FORMULA) after every event; repeatable")
       ("particles", po::value<size_t>(), "keep the belief state as at most N weighted particles (resampled) instead of exactly")
       ("exact", "exact rational belief weights (fractions in the trace)")
+      ("max-configs", po::value<uint64_t>(), "solve: stop with an error after N decision nodes (default 1000000), or once N configurations are live in a value's projection")
       ("format", po::value<std::string>()->default_value("text"), "output format: text (a human trace) or json (JSON Lines)")
       ("file", po::value<std::string>(), "input file");
   po::positional_options_description pos;
@@ -153,6 +154,7 @@ int cmd_run(const std::vector<std::string>& args) {
     ro.horizon = *h;
   }
   if (vm.count("max-steps")) ro.max_steps = vm["max-steps"].as<uint64_t>();
+  if (vm.count("max-configs")) ro.max_configs = vm["max-configs"].as<uint64_t>();
   if (vm.count("particles")) {
     ro.particles = vm["particles"].as<size_t>();
     if (ro.particles == 0) return usage_error("run", "--particles needs N >= 1");

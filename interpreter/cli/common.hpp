@@ -44,5 +44,6 @@ int cmd_check(const std::vector<std::string>& args);
 int cmd_project(const std::vector<std::string>& args);
 int cmd_run(const std::vector<std::string>& args);
 int cmd_repl(const std::vector<std::string>& args);
+int cmd_policy(const std::vector<std::string>& args);
 
 }  // namespace pg::cli

@@ -20,6 +20,7 @@ const char* kHelp =
     "  check FILE...      parse and statically check a domain\n"
     "  project FILE       probabilistic projection (doPr) of the main program\n"
     "  run FILE           online execution of a belief-based GOLOG_rp program\n"
+    "  policy FILE        the optimal policy of a plan with solve\n"
     "  repl [FILE...]     interactive session on a domain's beliefs\n"
     "\n"
     "Every command takes --help. Exit codes: 0 success, 1 the program or model\n"
@@ -50,7 +51,8 @@ int real_main(const std::vector<std::string>& argv) {
   if (cmd == "project") return cmd_project(rest);
   if (cmd == "run") return cmd_run(rest);
   if (cmd == "repl") return cmd_repl(rest);
-  return usage_error("", "unknown command '" + cmd + "' (expected check, project, run or repl)");
+  if (cmd == "policy") return cmd_policy(rest);
+  return usage_error("", "unknown command '" + cmd + "' (expected check, project, run, policy or repl)");
 }
 
 void* thread_main(void* p) {

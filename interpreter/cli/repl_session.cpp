@@ -21,12 +21,14 @@
 
 #include "ast/printer.hpp"
 #include "check/checker.hpp"
+#include "cli/policy_output.hpp"
 #include "cli/report_output.hpp"
 #include "cli/run_output.hpp"
 #include "grammar/parser.hpp"
 #include "online/run.hpp"
 #include "projection/closed_loop.hpp"
 #include "projection/initial.hpp"
+#include "projection/policy.hpp"
 #include "projection/sampling.hpp"
 #include "support/format.hpp"
 
@@ -46,10 +48,11 @@ using json = nlohmann::ordered_json;
 
 namespace {
 
-enum class Cmd { Decl, Bel, Do, Observe, Time, Belief, Project, Run };
+enum class Cmd { Decl, Bel, Do, Observe, Time, Belief, Project, Run, Solve };
 
 Cmd classify(const SynTerm& c) {
   if (c.kind == SynKind::Atom && !c.quoted && c.name == "belief") return Cmd::Belief;
+  if (c.kind == SynKind::Compound && c.args.size() == 3 && c.name == "solve") return Cmd::Solve;
   if (c.kind == SynKind::Compound && c.args.size() == 1) {
     if (c.name == "bel") return Cmd::Bel;
     if (c.name == "do") return Cmd::Do;
@@ -102,9 +105,9 @@ std::string trim(const std::string& s) {
   return s.substr(b, e - b + 1);
 }
 
-// Whether program/formula t (transitively through procedures) uses bel/btest.
+// Whether program/formula t (transitively through procedures) uses bel/btest (or solve, which decides from beliefs).
 bool uses_bel(const domain::Domain& d, T t, std::unordered_set<const domain::ProcDecl*>& seen) {
-  if (t->op == Op::Bel || t->op == Op::BTest) return true;
+  if (t->op == Op::Bel || t->op == Op::BTest || t->op == Op::Solve) return true;
   if ((t->is_atom() || t->is_compound()) && t->op == Op::User) {
     const domain::ProcDecl* p = d.proc(t->name, t->arity);
     if (p && seen.insert(p).second && uses_bel(d, p->body, seen)) return true;
@@ -268,6 +271,7 @@ struct Ops {
       case Cmd::Belief: return belief_table(s);
       case Cmd::Project: return project(s, c.args[0]);
       case Cmd::Run: return run(s, c.args[0]);
+      case Cmd::Solve: return solve(s, c);
       case Cmd::Decl: break;
     }
     return false;
@@ -508,6 +512,27 @@ struct Ops {
     });
   }
 
+  // solve(P, H, U) from the current belief: the policy's value and the first choice points.
+  static bool solve(Session& s, const SynTerm& c) {
+    support::Diagnostics diags;
+    check::check_program_term(*s.st_.model->d, c, true, diags);
+    T p;
+    if (!lower(s, c, diags, p)) return false;
+    return guarded(s.interactive_, [&]() -> bool {
+      try {
+        std::vector<projection::Start> starts;
+        for (auto& en : cur(s)->entries)
+          starts.push_back({support::to_num(en.w), {ast::compound(ast::names().withpol, {en.ll, p}), en.s, cur(s), 0}});
+        auto pol = projection::build_policy<W>(*s.st_.model->e, upd(s), starts, projection::Limits{}, {}, s.exact_);
+        print_solve_summary(pol, s.st_.now, s.exact_, s.json_);
+        return true;
+      } catch (const semantics::RuntimeError& err) {
+        s.error(err.loc, err.message);
+        return false;
+      }
+    });
+  }
+
   static bool run(Session& s, const SynTerm& arg) {
     const domain::Domain& d = *s.st_.model->d;
     support::Diagnostics diags;
@@ -715,7 +740,7 @@ std::vector<std::string> Session::completion_names() const {
   for (auto& [k, a] : d.actions) out.insert(ast::sym_name(a.name));
   for (const char* b : {"send", "reply", "tUpdate", "tossHead", "tossTail", "set", "clip", "assign", "start", "reg",
                         // commands
-                        "bel", "btest", "do", "observe", "time", "belief", "project", "run",
+                        "bel", "btest", "do", "observe", "time", "belief", "project", "run", "solve",
                         // program and formula constructs
                         "nil", "if", "while", "prob", "withPol", "conc", "let", "foreach", "print", "neg", "some",
                         "all", "true", "false"})
@@ -735,6 +760,7 @@ void Session::print_help() {
       "  belief.                  the belief state: weight, differing fluents, process model\n"
       "  project(P).              project program P from the current belief\n"
       "  run(P).                  run P online against a simulated world drawn from the belief\n"
+      "  solve(P, H, U).          the policy's value and the option values at P's first choice point\n"
       "  proc(...). fluent(...).  any declaration adds to the domain (and resets the belief)\n"
       "meta commands:\n"
       "  :load FILE               load another file\n"

@@ -27,6 +27,10 @@ nlohmann::ordered_json stats_json(const projection::Stats& s, bool full) {
     j["collected"] = s.collected;
     j["collections"] = s.collections;
   }
+  if (s.decision_nodes || s.memo_hits) {
+    j["decision_nodes"] = s.decision_nodes;
+    j["memo_hits"] = s.memo_hits;
+  }
   j["seconds"] = s.seconds;
   return j;
 }
@@ -62,6 +66,10 @@ void print_json(const Report& r, bool exact, bool full_stats, const nlohmann::or
     qs.push_back(x);
   }
   j["queries"] = qs;
+  if (r.policy_value) {
+    j["policy_value"] = support::json_round(*r.policy_value);
+    if (exact) j["policy_value_exact"] = r.policy_value_exact;
+  }
   j["stats"] = stats_json(r.stats, full_stats);
   if (traces) j["traces"] = *traces;
   std::cout << j.dump() << "\n";
@@ -92,6 +100,7 @@ void print_text(const Report& r, const std::string& file, size_t nstarts, bool e
                                q.probability ? "probability" : "expectation", v);
     }
   }
+  if (r.policy_value) std::cout << "policy value  " << with_exact(*r.policy_value, r.policy_value_exact, exact) << "\n";
   if (stats) {
     auto& s = r.stats;
     std::cout << fmt::format(
@@ -104,6 +113,8 @@ void print_text(const Report& r, const std::string& file, size_t nstarts, bool e
                             : std::string(),
         s.peak_rss_kb, s.terms, s.states,
         s.collected, s.collections, s.seconds);
+    if (s.decision_nodes || s.memo_hits)
+      std::cout << fmt::format("  decision nodes       {}\n  memo hits            {}\n", s.decision_nodes, s.memo_hits);
   }
 }
 

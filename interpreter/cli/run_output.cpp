@@ -69,6 +69,18 @@ void RunPrinter::event(const online::Event& ev) {
       j["status"] = ev.status;
       if (!ev.message.empty()) j["message"] = ev.message;
       if (ev.truth) j["truth"] = truth_json(d_, ev.truth);
+    } else if (ev.source == "choice") {
+      j["event"] = "choice";
+      nlohmann::ordered_json opts = nlohmann::ordered_json::array();
+      for (size_t i = 0; i < ev.options.size(); ++i) {
+        nlohmann::ordered_json o;
+        o["option"] = ev.options[i].first;
+        o["value"] = support::json_round(ev.options[i].second);
+        if (i < ev.options_exact.size()) o["exact"] = ev.options_exact[i];
+        opts.push_back(o);
+      }
+      j["options"] = opts;
+      j["choice"] = ev.chosen;
     } else if (ev.source == "print") {
       j["event"] = "print";
       j["text"] = ev.action->kind == ast::Kind::String ? ast::sym_name(ev.action->name) : ast::show(ev.action);
@@ -87,6 +99,14 @@ void RunPrinter::event(const online::Event& ev) {
     if (ev.source == "end") {
       out_ << fmt::format("end at {}: {}{}\n", t, ev.status, ev.message.empty() ? "" : " (" + ev.message + ")");
       if (ev.truth) out_ << "truth: " << truth_text(d_, ev.truth) << "\n";
+    } else if (ev.source == "choice") {
+      std::string vals;
+      for (size_t i = 0; i < ev.options.size(); ++i) {
+        vals += fmt::format("  {}={}", ev.options[i].first, support::fmt_num(ev.options[i].second));
+        if (i < ev.options_exact.size() && ev.options_exact[i] != support::fmt_num(ev.options[i].second))
+          vals += " (" + ev.options_exact[i] + ")";
+      }
+      out_ << fmt::format("{:<8} {:<11} {:<26}{}\n", t, "choice", ev.chosen, vals);
     } else if (ev.source == "print") {
       out_ << fmt::format("{:<8} print       {}\n", t,
                           ev.action->kind == ast::Kind::String ? ast::sym_name(ev.action->name) : ast::show(ev.action));

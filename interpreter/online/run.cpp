@@ -13,6 +13,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <thread>
+#include <type_traits>
 
 #include "ast/printer.hpp"
 #include "projection/closed_loop.hpp"
@@ -37,6 +38,29 @@ void fill_watch(belief::Updater<W>& u, belief::Belief<W> b, const RunOptions& op
     ev.bel.push_back({text, support::to_double(v)});
     ev.bel_exact.push_back({text, support::exact_text(v)});
   }
+}
+
+projection::Limits solve_limits(const RunOptions& opt) {
+  projection::Limits l;
+  l.max_configs = opt.max_configs;
+  return l;
+}
+
+// The choice event of decision `id`: every option's value and the option taken.
+template <class W>
+Event choice_event(projection::Solver<W>& sv, uint32_t id) {
+  const auto& d = sv.decision(id);
+  Event ev;
+  ev.t = d.time;
+  ev.source = "choice";
+  ev.action = d.choice;
+  for (size_t i = 0; i < d.labels.size(); ++i) {
+    const W& v = sv.value_node(d.values[i]).value;
+    ev.options.push_back({ast::show(d.labels[i]), support::to_double(v)});
+    if constexpr (std::is_same_v<W, Rational>) ev.options_exact.push_back(support::exact_text(v));
+  }
+  ev.chosen = ast::show(d.labels[d.best]);
+  return ev;
 }
 
 Num next_tick(const Num& now, const Num& dt) {
@@ -109,7 +133,7 @@ std::vector<std::pair<std::string, T>> visible_fluents(const domain::Domain& d, 
 template <class W>
 RunResult<W> run_sim(semantics::Engine& e, belief::Updater<W>& u, belief::Belief<W> b0, State truth_state,
                      T truth_ll, T prog, const RunOptions& opt, const EventSink& sink) {
-  projection::ClosedStepper<W> st(e, u);
+  projection::ClosedStepper<W> st(e, u, projection::solve_options(solve_limits(opt)));
   RunResult<W> res;
   Config c{ast::compound(ast::names().withpol, {truth_ll, prog}), truth_state, b0, 0};
   std::mt19937_64 g(projection::mix_seed(opt.seed, 0));
@@ -140,6 +164,8 @@ RunResult<W> run_sim(semantics::Engine& e, belief::Updater<W>& u, belief::Belief
         ev.action = p->arg(0);
         sink(ev);
       }
+      for (uint32_t note : r.notes)
+        if (!(note & projection::kEntryNote)) sink(choice_event(st.solver(), note));
       switch (r.kind) {
         case Resolution::Final:
           finish("final", r.at);
@@ -384,6 +410,7 @@ template <class W>
 RunResult<W> run_env(semantics::Engine& e, belief::Updater<W>& u, belief::Belief<W> b0, State observed_state,
                      T prog, const RunOptions& opt, const EventSink& sink) {
   RunResult<W> res;
+  projection::ClosedStepper<W> st(e, u, projection::solve_options(solve_limits(opt)));  // decides choice points
   Child child;
   std::string err;
   State s = observed_state;
@@ -434,6 +461,12 @@ RunResult<W> run_env(semantics::Engine& e, belief::Updater<W>& u, belief::Belief
           }
         }
         p = tr.prog;
+        continue;
+      }
+      if (tr.kind == TurnKind::Choice) {
+        std::vector<uint32_t> notes;
+        p = st.decide(b, s, tr, notes);
+        sink(choice_event(st.solver(), notes.back()));
         continue;
       }
       if (tr.kind == TurnKind::Step) {

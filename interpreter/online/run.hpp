@@ -30,6 +30,7 @@ struct RunOptions {
   std::vector<std::pair<std::string, T>> watch;  // (text as given, formula)
   std::string env_command;                       // non-empty: external environment
   size_t particles = 0;                          // > 0: particle belief (--particles N)
+  std::optional<uint64_t> max_configs;           // bounds solve's decision nodes and configurations
 };
 
 // One observable event of a run.
@@ -39,6 +40,11 @@ struct Event {
   T action = nullptr;  // the ground action (print: the printed term)
   std::vector<std::pair<std::string, double>> bel;  // --watch values after the event
   std::vector<std::pair<std::string, std::string>> bel_exact;
+  // choice events (solve, LANGUAGE.md §8): each option's label and value
+  // from the controller's belief, and the option taken
+  std::vector<std::pair<std::string, double>> options;
+  std::vector<std::string> options_exact;
+  std::string chosen;
   // end / start events
   std::string status;  // final | blocked | cut | error
   std::string message; // error text

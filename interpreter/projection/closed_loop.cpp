@@ -17,6 +17,16 @@ using semantics::TurnKind;
 using support::Rational;
 
 template <class W>
+T ClosedStepper<W>::decide(belief::Belief<W> b, State s, const semantics::Turn& t, std::vector<uint32_t>& notes) {
+  if (t.solving.empty())
+    throw RuntimeError{ast::loc_of(t.choice), "the choice point '" + ast::show(t.choice).substr(0, 60) +
+                                                  "' is outside 'solve': only solve(P, H, U) decides choices"};
+  uint32_t id = solver().decide(b, s->start, t);
+  notes.push_back(id);
+  return t.options[solver().decision(id).best];
+}
+
+template <class W>
 Resolution ClosedStepper<W>::resolve(const Config& c) {
   Resolution r;
   using Node = belief::BeliefNode<W>;
@@ -53,6 +63,9 @@ Resolution ClosedStepper<W>::resolve(const Config& c) {
     } else if (tw.kind == TurnKind::Silent) {
       world = tw.prog;
       continue;
+    } else if (tw.kind == TurnKind::Choice) {
+      throw RuntimeError{ast::loc_of(tw.choice), "the choice point '" + ast::show(tw.choice).substr(0, 60) +
+                                                     "' is in a process model: only the controller's solve decides choices"};
     } else if (tw.kind == TurnKind::Step) {
       r.kind = Resolution::Step;
       r.at = Config{pack(world, ctrl), s, b, c.steps};
@@ -77,7 +90,18 @@ Resolution ClosedStepper<W>::resolve(const Config& c) {
     if (tc.kind == TurnKind::Silent && tc.printed) e_.prints_of(tc.printed, s, r.printed);  // may read bel
     e_.set_belief(nullptr);
     if (tc.kind == TurnKind::Silent) {
+      if (tc.entered) r.notes.push_back(kEntryNote | solver().value(b, s->start, tc.entered));
       ctrl = tc.prog;
+      continue;
+    }
+    if (tc.kind == TurnKind::Choice) {
+      T next = decide(b, s, tc, r.notes);
+      if (solver().stopping()) {  // projecting a value: the run ends at its first choice point
+        r.kind = Resolution::Final;
+        r.at = Config{pack(world, ctrl), s, solver().stop_marker(), c.steps};
+        return r;
+      }
+      ctrl = next;
       continue;
     }
     if (tc.kind == TurnKind::Done) {  // unreachable: Final(ctrl) was checked
@@ -113,6 +137,20 @@ Resolution ClosedStepper<W>::resolve(const Config& c) {
   }
 }
 
+namespace {
+// The policy value (the solves begun, each with its value) and the solver's
+// counters of a closed-loop outcome, into its sums.
+template <class W>
+void add_policy(ClosedStepper<W>& st, const Outcome<W>& o, Sums<W>& p) {
+  for (auto& [note, w] : o.notes)
+    if (note & kEntryNote) {
+      p.policy += w * st.solver().value_node(note & ~kEntryNote).value;
+      p.has_policy = true;
+    }
+  st.add_solve_stats(p.stats);
+}
+}  // namespace
+
 template <class W>
 std::vector<Start> closed_loop_starts(belief::Updater<W>& u, const std::vector<std::pair<Num, State>>& init, T prog) {
   auto b0 = u.initial(init);
@@ -126,7 +164,7 @@ template <class W>
 Report project_closed_loop(semantics::Engine& e, const std::vector<std::pair<Num, State>>& init, T prog,
                            const Limits& lim, const std::vector<QuerySpec>& qs, bool naive, bool exact) {
   belief::Updater<W> u(e);
-  ClosedStepper<W> st(e, u);
+  ClosedStepper<W> st(e, u, solve_options(lim));
   auto starts = closed_loop_starts(u, init, prog);
   Outcome<W> o = naive ? project_naive<W>(st, starts, lim) : project_exact<W>(st, starts, lim);
   if (o.error) throw RuntimeError{o.error_loc, o.error_message};
@@ -135,7 +173,9 @@ Report project_closed_loop(semantics::Engine& e, const std::vector<std::pair<Num
     views.push_back(std::make_unique<belief::View<W>>(u, static_cast<belief::Belief<W>>(aux)));
     return views.back().get();
   };
-  return make_report<W>(e, o, qs, exact, bel);
+  std::vector<Sums<W>> parts{query_sums<W>(e, o, qs, bel)};
+  add_policy(st, o, parts[0]);
+  return report_from_sums<W>(e.domain(), parts, qs, exact);
 }
 
 template <class W>
@@ -151,10 +191,12 @@ Report project_from_belief(semantics::Engine& e, belief::Updater<W>& u, belief::
     return views.back().get();
   };
   if (closed) {
-    ClosedStepper<W> st(e, u);
+    ClosedStepper<W> st(e, u, solve_options(lim));
     Outcome<W> o = project_exact<W>(st, starts, lim);
     if (o.error) throw RuntimeError{o.error_loc, o.error_message};
-    return make_report<W>(e, o, qs, exact, bel);
+    std::vector<Sums<W>> parts{query_sums<W>(e, o, qs, bel)};
+    add_policy(st, o, parts[0]);
+    return report_from_sums<W>(e.domain(), parts, qs, exact);
   }
   PlainStepper st(e);
   Outcome<W> o = project_exact<W>(st, starts, lim);
@@ -180,6 +222,7 @@ Report project_exact_threads(const domain::Domain& d, const std::vector<std::pai
   std::exception_ptr other;
   Limits l = lim;
   l.on_progress = nullptr;
+  l.on_solve_progress = nullptr;
   auto work = [&] {
     for (;;) {
       size_t i = next.fetch_add(1);
@@ -195,11 +238,12 @@ Report project_exact_threads(const domain::Domain& d, const std::vector<std::pai
         Outcome<W> o;
         std::vector<std::unique_ptr<belief::View<W>>> views;
         std::function<const semantics::BeliefView*(const void*)> bel;
+        std::unique_ptr<ClosedStepper<W>> closed_st;
         if (closed) {
-          ClosedStepper<W> st(e, u);
+          closed_st = std::make_unique<ClosedStepper<W>>(e, u, solve_options(l));
           auto all = closed_loop_starts(u, init, prog);  // the controller's prior is the whole initial belief
           std::vector<Start> one{all[i]};
-          o = project_exact<W>(st, one, l);
+          o = project_exact<W>(*closed_st, one, l);
           bel = [&](const void* aux) -> const semantics::BeliefView* {
             views.push_back(std::make_unique<belief::View<W>>(u, static_cast<belief::Belief<W>>(aux)));
             return views.back().get();
@@ -211,6 +255,7 @@ Report project_exact_threads(const domain::Domain& d, const std::vector<std::pai
         }
         if (o.error) throw RuntimeError{o.error_loc, o.error_message};
         parts[i] = query_sums<W>(e, o, qs, bel);
+        if (closed_st) add_policy(*closed_st, o, parts[i]);
       } catch (const RuntimeError& ex) {
         std::lock_guard<std::mutex> g(em);
         if (i < error_index) {

@@ -6,26 +6,48 @@
 #pragma once
 #include <vector>
 
+#include <memory>
+
 #include "belief/belief.hpp"
 #include "projection/exact.hpp"
 #include "projection/report.hpp"
+#include "projection/solve.hpp"
 
 namespace pg::projection {
 
 template <class W>
 class ClosedStepper : public Stepper {
  public:
-  ClosedStepper(semantics::Engine& e, belief::Updater<W>& u) : e_(e), u_(u) {}
+  ClosedStepper(semantics::Engine& e, belief::Updater<W>& u, const SolveOptions& so = solve_options(Limits{}))
+      : e_(e), u_(u), so_(so) {}
   // c.prog is withPol(World, Controller); c.aux the controller's belief.
+  // The controller's choice points are decided by solver() (notes in the resolution).
   Resolution resolve(const Config& c) override;
   semantics::Engine& engine() override { return e_; }
   uint64_t aux_order(const void* aux) const override {
     return aux ? static_cast<belief::Belief<W>>(aux)->id : 0;
   }
+  // The solver of this stepper's choice points (made on first use).
+  Solver<W>& solver() {
+    if (!solver_) solver_ = std::make_unique<Solver<W>>(e_, *this, so_);
+    return *solver_;
+  }
+  bool has_solver() const { return solver_ != nullptr; }
+  // Decides the controller's Choice turn `t` with belief b in state s: the
+  // decision's id (noted in `notes`) and the program with the best option.
+  T decide(belief::Belief<W> b, State s, const semantics::Turn& t, std::vector<uint32_t>& notes);
+  // Decision-node counters of the solver into `st`.
+  void add_solve_stats(Stats& st) const {
+    if (!solver_) return;
+    st.decision_nodes = solver_->decision_nodes();
+    st.memo_hits = solver_->memo_hits();
+  }
 
  private:
   semantics::Engine& e_;
   belief::Updater<W>& u_;
+  SolveOptions so_;
+  std::unique_ptr<Solver<W>> solver_;
 };
 
 // The starting configurations of a closed loop: one per initial situation,

@@ -38,6 +38,16 @@ struct NumLess {
 };
 
 template <class W>
+void add_note(std::vector<std::pair<uint32_t, W>>& v, std::unordered_map<uint32_t, size_t>& idx, uint32_t note,
+              const W& w) {
+  auto [it, fresh] = idx.emplace(note, v.size());
+  if (fresh)
+    v.push_back({note, w});
+  else
+    v[it->second].second += w;
+}
+
+template <class W>
 void add_end(std::vector<EndMass<W>>& v, std::unordered_map<Config, size_t, ConfigHash>& idx, const Config& c,
              const W& w) {
   Config k{nullptr, c.s, c.aux, 0};
@@ -140,6 +150,8 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
     return b;
   };
   std::unordered_map<Config, size_t, ConfigHash> fidx, bidx;
+  std::unordered_map<uint32_t, size_t> nidx;
+  std::vector<std::pair<int, uint32_t>> noted;  // (node, note) of the time point being expanded
   uint64_t live_agenda = 0;
   for (auto& s : starts) {
     auto [e, fresh] = bucket_at(s.c.s->start).emplace(s.c, weight_from<W>(s.w));
@@ -181,6 +193,7 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
       ends.clear();
       index.clear();
       order.clear();
+      noted.clear();
       // Roots, in a deterministic order (by program/state ids).
       auto& roots = bucket.entries();
       std::sort(roots.begin(), roots.end(), [&st](auto& a, auto& b) {
@@ -215,6 +228,7 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
             n.colour = 1;
             const Config key = index.at_index(static_cast<size_t>(i)).first;
             Resolution res = st.resolve(key);
+            for (uint32_t note : res.notes) noted.push_back({i, note});
             uint32_t steps = key.steps;
             bool cut = res.kind == Resolution::Step && track_steps && steps >= *lim.max_steps;
             nodes[static_cast<size_t>(i)].cut = cut;
@@ -308,6 +322,8 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
             break;
         }
       }
+      for (auto& [i, note] : noted)
+        if (!support::is_zero(nodes[static_cast<size_t>(i)].w)) add_note(out.notes, nidx, note, nodes[static_cast<size_t>(i)].w);
       bucket.clear();
       spare.push_back(std::move(bucket));
     }
@@ -335,6 +351,7 @@ Outcome<W> project_naive(Stepper& st, const std::vector<Start>& starts, const Li
   auto t0 = std::chrono::steady_clock::now();
   Outcome<W> out;
   std::unordered_map<Config, size_t, ConfigHash> fidx, bidx;
+  std::unordered_map<uint32_t, size_t> nidx;
   struct Item {
     Config c;
     W w;
@@ -353,6 +370,7 @@ Outcome<W> project_naive(Stepper& st, const std::vector<Start>& starts, const Li
         throw RuntimeError{{}, "more than " + std::to_string(*lim.max_configs) +
                                    " configurations are live (--max-configs); projection stopped"};
       Resolution r = st.resolve(it.c);
+      for (uint32_t note : r.notes) add_note(out.notes, nidx, note, it.w);
       switch (r.kind) {
         case Resolution::Final:
           out.final += it.w;

@@ -23,6 +23,8 @@ struct Stats {
   uint64_t collected = 0;    // terms and states freed by collections between time points
   uint64_t collections = 0;  // how many collections ran
   uint64_t states = 0;  // interned world states at the end
+  uint64_t decision_nodes = 0;  // solve: decision nodes evaluated
+  uint64_t memo_hits = 0;       // solve: decisions and values found in the memo
 };
 
 template <class W>
@@ -37,6 +39,8 @@ struct Outcome {
   W final{}, blocked{}, cut{};
   std::vector<EndMass<W>> finals;  // final configurations, merged by (state, aux), in order of first arrival
   std::vector<EndMass<W>> blockeds;
+  // The mass of the configurations that carried each note (Resolution::notes), in order of first arrival.
+  std::vector<std::pair<uint32_t, W>> notes;
   Stats stats;
   bool error = false;
   support::Loc error_loc;

@@ -50,7 +50,13 @@ Report report_from_sums(const domain::Domain& d, const std::vector<Sums<W>>& par
   Report r;
   W final{}, blocked{}, cut{};
   std::vector<W> acc(qs.size());
+  W policy{};
+  bool has_policy = false;
   for (auto& p : parts) {
+    policy += p.policy;
+    has_policy = has_policy || p.has_policy;
+    r.stats.decision_nodes += p.stats.decision_nodes;
+    r.stats.memo_hits += p.stats.memo_hits;
     final += p.final;
     blocked += p.blocked;
     cut += p.cut;
@@ -75,6 +81,11 @@ Report report_from_sums(const domain::Domain& d, const std::vector<Sums<W>>& par
   r.final = support::to_double(fin);
   r.blocked = support::to_double(blk);
   r.cut = support::to_double(ct);
+  if (has_policy) {
+    W pv = policy / total;
+    r.policy_value = support::to_double(pv);
+    if (exact) r.policy_value_exact = support::exact_text(pv);
+  }
   if (exact) {
     r.final_exact = support::exact_text(fin);
     r.blocked_exact = support::exact_text(blk);

@@ -32,6 +32,11 @@ struct Report {
   Stats stats;
   std::optional<uint64_t> samples;
   std::optional<uint64_t> seed;
+  // solve (LANGUAGE.md §8): the expected value of U at the end of the solve
+  // under the optimal policy, over all runs (a run that never begins a solve
+  // adds 0; several solves on one run add up); nullopt without solve.
+  std::optional<double> policy_value;
+  std::string policy_value_exact;
 };
 
 // The additive parts of a report: masses and, per query, the mass where a
@@ -41,6 +46,8 @@ struct Sums {
   W final{}, blocked{}, cut{};
   std::vector<W> acc;
   Stats stats;
+  W policy{};  // sum of mass * value over the solves begun
+  bool has_policy = false;
 };
 
 template <class W>

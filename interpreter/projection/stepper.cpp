@@ -68,6 +68,9 @@ Resolution PlainStepper::resolve(const Config& c) {
           r.at.s = semantics::with_start(s, *t.wake);
         }
         return r;
+      case TurnKind::Choice:
+        throw RuntimeError{ast::loc_of(t.choice), "the choice point '" + ast::show(t.choice).substr(0, 60) +
+                                                      "' is outside 'solve': only solve(P, H, U) decides choices"};
       case TurnKind::Step:
         r.kind = Resolution::Step;
         r.at = Config{prog, s, c.aux, c.steps};

@@ -51,6 +51,7 @@ struct Resolution {
   Child ch[2];
   int n = 0;        // Step: children
   std::vector<T> printed;  // print(T) terms passed during the silent steps
+  std::vector<uint32_t> notes;  // solve: decisions taken and solves begun during them (projection/solve.hpp)
 };
 
 class Stepper {
@@ -97,6 +98,9 @@ struct Limits {
   // Called about every two seconds of a long exact projection with the model
   // time reached, the live configurations and the seconds so far.
   std::function<void(const Num& model_time, uint64_t live, double seconds)> on_progress;
+  // Called about every two seconds while solve evaluates decision nodes
+  // (projection/solve.hpp) with the nodes and memo hits so far and the seconds.
+  std::function<void(uint64_t nodes, uint64_t hits, double seconds)> on_solve_progress;
 };
 
 // Finds a source location inside a program to name in a "no progress" error.

@@ -584,6 +584,12 @@ bool Engine::final_rec(T p, State s, int depth) {
       return final_rec(p->arg(1), s, depth + 1);
     case Op::Conc:
       return final_rec(p->arg(0), s, depth + 1) && final_rec(p->arg(1), s, depth + 1);
+    case Op::Solve:
+    case Op::Solving:
+      return final_rec(p->arg(0), s, depth + 1);
+    case Op::Ndet:
+    case Op::PickBest:  // decided when turned to, never final before
+      return false;
     case Op::Let: {
       // A body that starts with a test, a prob or an action is never final,
       // whatever the variable's value: no need to substitute (waitTime).
@@ -651,9 +657,15 @@ void Engine::prints_of(T p, State s, std::vector<T>& out) {
     case Op::WithPol:  // final when B is; A's prints were not passed
       prints_of(p->arg(1), s, out);
       return;
+    case Op::Solve:
+    case Op::Solving:
+      prints_of(p->arg(0), s, out);
+      return;
     case Op::Nil:
     case Op::Test:
     case Op::Prob:
+    case Op::Ndet:
+    case Op::PickBest:
       return;
     default:
       break;
@@ -730,11 +742,22 @@ void Engine::turn_rec(T p, State s, int depth, bool not_final, Turn& r) {
         case TurnKind::Step:
           for (int i = 0; i < r.n; ++i) r.br[i].prog = seq(r.br[i].prog, rest);
           return;
+        case TurnKind::Choice:
+          for (T& o : r.options) o = seq(o, rest);
+          return;
         case TurnKind::Wait:
           return;
       }
       return;
     }
+    case Op::Solve:
+    case Op::Solving:
+      turn_solve(p, s, depth, r);
+      return;
+    case Op::Ndet:
+    case Op::PickBest:
+      turn_choice(p, s, r);
+      return;
     case Op::If: {
       r.kind = TurnKind::Silent;
       r.prog = holds(p->arg(0), s) ? p->arg(1) : (p->arity == 3 ? p->arg(2) : n.t_nil);
@@ -805,6 +828,9 @@ void Engine::turn_rec(T p, State s, int depth, bool not_final, Turn& r) {
         case TurnKind::Step:
           for (int i = 0; i < r.n; ++i) r.br[i].prog = wrap(r.br[i].prog, b);
           return;
+        case TurnKind::Choice:
+          for (T& o : r.options) o = wrap(o, b);
+          return;
         case TurnKind::Wait:
           break;
       }
@@ -823,6 +849,9 @@ void Engine::turn_rec(T p, State s, int depth, bool not_final, Turn& r) {
           return;
         case TurnKind::Step:
           for (int i = 0; i < r.n; ++i) r.br[i].prog = wrap(a, r.br[i].prog);
+          return;
+        case TurnKind::Choice:
+          for (T& o : r.options) o = wrap(a, o);
           return;
         case TurnKind::Wait:
           break;

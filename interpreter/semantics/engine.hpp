@@ -34,7 +34,7 @@ class BeliefView {
   virtual Num bel(T formula) const = 0;
 };
 
-enum class TurnKind { Done, Silent, Step, Wait };
+enum class TurnKind { Done, Silent, Step, Wait, Choice };
 
 struct Branch {
   Num p;
@@ -50,6 +50,14 @@ struct Turn {
   int n = 0;                 // Step: number of branches (1 or 2)
   std::optional<Num> wake;   // Wait: least wake time; nullopt = never
   T printed = nullptr;       // Silent: a finished head that was dropped and has print(T)s in it (see prints_of)
+  T entered = nullptr;       // Silent: a solve began; its running form '$solving'(P, HorizonEnd, U)
+  // Choice (a choice point of LANGUAGE.md §8, decided by the driver): for each
+  // option the whole program with the option in place of the choice point,
+  // and its label (ndet: the option; pickBest: the element); the choice
+  // point. The innermost enclosing solve sets `solving` (its own program
+  // after each option) and `solving_at` (its program before the choice).
+  std::vector<T> options, labels, solving;
+  T choice = nullptr, solving_at = nullptr;
 };
 
 class Engine {
@@ -111,6 +119,10 @@ class Engine {
   bool final_rec(T prog, State s, int depth);
   // not_final: the caller has found Final(prog, s) false already.
   void turn_rec(T prog, State s, int depth, bool not_final, Turn& out);
+  // turn of solve(P, H, U) and of its running form '$solving'(P, HorizonEnd, U)
+  // (P not final), and of a choice point (engine_solve.cpp).
+  void turn_solve(T prog, State s, int depth, Turn& out);
+  void turn_choice(T prog, State s, Turn& out);
   T fluent_key(T t, State s, const Num* start);
   void collect_thresholds(T f, State s, std::vector<Num>& out);
   bool linear(T e, State s, Num& a, Num& b);
