@@ -399,6 +399,8 @@ struct Checker {
       return;
     }
     if (n == "ndet" && (ar == 1 || ar == 2)) {
+      if (ar == 1 && t.args[0].kind == SynKind::Atom && (t.args[0].name == "[]" || t.args[0].name == "nil"))
+        return err(t, "'ndet' needs at least one option");
       if (ar == 1 && t.args[0].kind != SynKind::List) return err(t.args[0], "expected ndet([P1, ..., Pn]) or ndet(P1, P2)");
       if (ar == 1 && t.args[0].args.empty()) return err(t, "'ndet' needs at least one option");
       for (auto& a : ar == 1 ? t.args[0].args : t.args) program(a, sc);

@@ -39,7 +39,7 @@ std::string dot_escape(const std::string& s) {
 
 }  // namespace
 
-void print_policy_node(const Policy& p, size_t i, bool exact, std::ostream& out) {
+void print_policy_node(const Policy& p, size_t i, bool exact, bool with_next, std::ostream& out) {
   const auto& n = p.nodes[i];
   std::string bel;
   for (size_t k = 0; k < n.bel.size(); ++k)
@@ -52,7 +52,7 @@ void print_policy_node(const Policy& p, size_t i, bool exact, std::ostream& out)
     const auto& o = n.options[k];
     out << fmt::format("    {:<{}}  {}{}\n", o.label, w, num_text(o.value, o.exact, exact), k == n.best ? "   <- taken" : "");
   }
-  if (!n.next.empty()) {
+  if (with_next && !n.next.empty()) {
     std::string next;
     for (auto& e : n.next) next += fmt::format("  node {} (p={})", e.node + 1, num_text(e.p, e.exact, exact));
     out << "  next" << next << "\n";
@@ -68,7 +68,7 @@ void print_policy_text(const Policy& p, const std::string& program, const std::s
     for (auto& e : p.roots) std::cout << fmt::format("  node {} (p={})", e.node + 1, num_text(e.p, e.exact, exact));
   }
   std::cout << "\n";
-  for (size_t i = 0; i < p.nodes.size(); ++i) print_policy_node(p, i, exact, std::cout);
+  for (size_t i = 0; i < p.nodes.size(); ++i) print_policy_node(p, i, exact, true, std::cout);
 }
 
 void print_policy_json(const Policy& p, const std::string& program, bool exact) {
@@ -141,7 +141,7 @@ void print_solve_summary(const Policy& p, const support::Num& now, bool exact, b
   if (p.roots.empty()) std::cout << "no choice point is reached\n";
   for (auto& e : p.roots) {
     std::cout << fmt::format("first choice point (p={}):\n", num_text(e.p, e.exact, exact));
-    print_policy_node(p, e.node, exact, std::cout);
+    print_policy_node(p, e.node, exact, false, std::cout);
   }
 }
 

@@ -15,7 +15,8 @@ void print_policy_dot(const projection::Policy& p, const std::string& program);
 // The REPL's solve(P, H, U): the policy's value and its first choice points
 // (text), or the whole policy (JSON).
 void print_solve_summary(const projection::Policy& p, const support::Num& now, bool exact, bool json);
-// One choice point's lines (its options with their values, the one taken marked).
-void print_policy_node(const projection::Policy& p, size_t i, bool exact, std::ostream& out);
+// One choice point's lines (its options with their values, the one taken
+// marked, and, with_next, the choice points that can follow).
+void print_policy_node(const projection::Policy& p, size_t i, bool exact, bool with_next, std::ostream& out);
 
 }  // namespace pg::cli

@@ -29,12 +29,11 @@ bool solve_better(double a, double b) {
 bool solve_better(const Rational& a, const Rational& b) { return a > b; }
 
 template <class W>
-void Solver<W>::count_evaluation(T at, const Num& now) {
+void Solver<W>::count_evaluation(T at) {
   if (++evaluations_ > opt_.max_nodes)
     throw RuntimeError{ast::loc_of(at), "solve: more than " + std::to_string(opt_.max_nodes) +
-                                            " decision nodes (at model time " + now.to_string() +
-                                            "): the horizon is too large to solve exactly; give a shorter horizon, "
-                                            "or a larger bound with --max-configs N"};
+                                            " decision nodes: the horizon is too large to solve exactly; give a "
+                                            "shorter horizon, or a larger bound with --max-configs N"};
   if (opt_.on_progress && (evaluations_ & 63) == 0) {
     auto t = std::chrono::steady_clock::now();
     if (t - last_report_ > std::chrono::seconds(2)) {
@@ -64,7 +63,7 @@ uint32_t Solver<W>::decide(Belief b, const Num& now, const semantics::Turn& t) {
     decision_index_.emplace(key, id);
     decisions_.push_back(Decision{b, now, t.solving_at, t.choice, t.labels, {}, 0, false});
   }
-  count_evaluation(t.choice, now);
+  count_evaluation(t.choice);
   decisions_[id].busy = true;
   std::vector<uint32_t> vals;
   size_t best = 0;

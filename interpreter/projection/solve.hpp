@@ -100,7 +100,7 @@ class Solver {
       return std::hash<const void*>()(k.b) * 31 + std::hash<const void*>()(k.prog) * 7 + k.time.hash();
     }
   };
-  void count_evaluation(T at, const Num& now);
+  void count_evaluation(T at);  // counts a decision node; throws past the bound
 
   semantics::Engine& e_;
   Stepper& st_;

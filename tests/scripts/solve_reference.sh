@@ -6,7 +6,9 @@
 #  - the fully observable corridor of tests/data/corridor_mdp.pg (the state
 #    sensed every step) for horizons 1 to 8: the policy value equals value
 #    iteration on the same MDP, averaged over the three start cells; and the
-#    double-mode value agrees within 1e-9.
+#    double-mode value agrees within 1e-9;
+#  - with the memo off (PGOLOG_SOLVE_NO_MEMO=1, for bench/) the tiger's values
+#    are the same, with no memo hits and more decision nodes evaluated.
 #
 #   bash tests/scripts/solve_reference.sh build/pgolog
 set -u
@@ -44,6 +46,16 @@ with tempfile.TemporaryDirectory() as tmp:
         ok(v == r, f"tiger H={h}: policy value {v} = expectimax {r}", d)
     v, d = policy_value(tiger, "h9", exact=False)
     ok(v is not None and abs(v - float(reference("tiger", 9))) <= 1e-9, f"tiger H=9 in double mode: {v}", d)
+
+    for h in (3, 6):
+        args = [pg, "project", tiger, "--main", f"h{h}", "--exact", "--stats", "--format", "json"]
+        on = json.loads(subprocess.run(args, capture_output=True, text=True, timeout=120).stdout)
+        p = subprocess.run(args, capture_output=True, text=True, timeout=120, env=dict(os.environ, PGOLOG_SOLVE_NO_MEMO="1"))
+        off = json.loads(p.stdout)
+        ok(off["policy_value_exact"] == on["policy_value_exact"] == str(reference("tiger", h)),
+           f"tiger H={h} with the memo off: the same value {off['policy_value_exact']}")
+        ok(off["stats"]["memo_hits"] == 0 and off["stats"]["decision_nodes"] > on["stats"]["decision_nodes"],
+           f"tiger H={h}: memo off evaluates {off['stats']['decision_nodes']} decision nodes (on: {on['stats']['decision_nodes']}, {on['stats']['memo_hits']} hits), no hits")
 
 for h in range(1, 9):
     v, d = policy_value("tests/data/corridor_mdp.pg", f"h{h}")
