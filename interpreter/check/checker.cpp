@@ -710,12 +710,12 @@ void check_domain(const Domain& d, support::Diagnostics& diags, const CheckOptio
     if (cl->loc.known() && support::sources().get(cl->loc.file).name.rfind("<stdlib>/", 0) == 0) continue;
     c.clause(*cl);
   }
+  check_solve(d, opt.main, diags);
   const auto* mainp = d.proc(ast::sym(opt.main), 0);
   if (!mainp) {
     if (opt.require_main) diags.error({}, "no main program: define proc(" + opt.main + ", ...) or give --main NAME");
     return;
   }
-  check_solve(d, opt.main, diags);
   bool rp = opt.rp == CheckOptions::Rp::On ||
             (opt.rp == CheckOptions::Rp::Auto && (d.has_processes() || uses_belief(d, opt.main))) ||
             (opt.rp == CheckOptions::Rp::Belief && uses_belief(d, opt.main));

@@ -14,7 +14,7 @@ void Engine::turn_solve(T p, State s, int depth, Turn& r) {
   if (p->op == Op::Solve) {
     Num h = number_value(p->arg(1), s);
     if (h.is_nan() || h.sign() < 0)
-      fail(p->arg(1), "the horizon " + h.to_string() + " of 'solve' ('" + show(p->arg(1)) + "') must be a number >= 0");
+      fail(p, "the horizon " + h.to_string() + " of 'solve' ('" + show(p->arg(1)) + "') must be a number >= 0");
     T args[3] = {p->arg(0), ast::number(s->start + h), p->arg(2)};
     r.kind = TurnKind::Silent;
     r.prog = ast::compound(n.solving, args);
