@@ -26,6 +26,7 @@ struct SolveWalk {
   const domain::Domain& d;
   support::Diagnostics& diags;
   std::set<std::pair<uint64_t, bool>> seen;  // (procedure, inside a solve) already walked
+  bool world = false;  // walking a process model (the world, which makes no choices)
 
   void belief_free(const SynTerm& u) {
     if (u.kind == SynKind::Compound && ((u.name == "bel" && u.args.size() == 1) || (u.name == "btest" && u.args.size() == 2))) {
@@ -39,7 +40,10 @@ struct SolveWalk {
   // Any term in program position or below it (arguments of calls may be programs).
   void walk(const SynTerm& t, bool inside, const std::string& via) {
     if (is_solve(t)) {
-      if (inside) diags.error(t.loc, "'solve' may not nest: this solve is inside another one" + via);
+      if (world)
+        diags.error(t.loc, "a process model may not use 'solve'" + via + ": only the controller decides choices");
+      else if (inside)
+        diags.error(t.loc, "'solve' may not nest: this solve is inside another one" + via);
       walk(t.args[0], true, via);
       walk(t.args[1], inside, via);
       belief_free(t.args[2]);
@@ -61,17 +65,18 @@ struct SolveWalk {
 }  // namespace
 
 void check_solve(const domain::Domain& d, const std::string& main, support::Diagnostics& diags) {
-  SolveWalk w{d, diags, {}};
+  SolveWalk w{d, diags, {}, false};
   if (const auto* p = d.proc(ast::sym(main), 0); p && p->syn && p->syn->args.size() == 2) {
     w.seen.insert({domain::sig(p->name, 0), false});
     w.walk(p->syn->args[1], false, "");
   }
+  SolveWalk models{d, diags, {}, true};
   for (auto& cl : d.clauses)
-    if (cl->kind == SynKind::Compound && cl->name == "process" && cl->args.size() == 2) w.walk(cl->args[1], false, "");
+    if (cl->kind == SynKind::Compound && cl->name == "process" && cl->args.size() == 2) models.walk(cl->args[1], false, "");
 }
 
 void check_solve_program(const domain::Domain& d, const SynTerm& t, support::Diagnostics& diags) {
-  SolveWalk w{d, diags, {}};
+  SolveWalk w{d, diags, {}, false};
   w.walk(t, false, "");
 }
 
