@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli/json_number.hpp"
 #include "support/format.hpp"
 
 namespace pg::cli {
@@ -23,10 +24,7 @@ std::string loc_text(const support::Loc& l) {
   return fmt::format(" at {}:{}:{}", support::sources().get(l.file).name, l.line, l.col);
 }
 
-nlohmann::ordered_json time_json(const support::Num& t) {
-  if (t.exact() && t.is_integer()) return t.num();
-  return support::json_round(t.to_double());
-}
+nlohmann::ordered_json time_json(const support::Num& t) { return json_number(t); }
 
 std::string dot_escape(const std::string& s) {
   std::string out;
@@ -74,14 +72,14 @@ void print_policy_text(const Policy& p, const std::string& program, const std::s
 void print_policy_json(const Policy& p, const std::string& program, bool exact) {
   nlohmann::ordered_json j;
   j["program"] = program;
-  j["value"] = support::json_round(p.value.value_or(0));
+  j["value"] = json_number(p.value.value_or(0));
   if (exact) j["exact"] = p.value_exact;
   auto edges = [&](const std::vector<projection::PolicyEdge>& es) {
     nlohmann::ordered_json a = nlohmann::ordered_json::array();
     for (auto& e : es) {
       nlohmann::ordered_json x;
       x["node"] = e.node + 1;
-      x["p"] = support::json_round(e.p);
+      x["p"] = json_number(e.p);
       if (exact) x["exact"] = e.exact;
       a.push_back(x);
     }
@@ -94,10 +92,10 @@ void print_policy_json(const Policy& p, const std::string& program, bool exact) 
     nlohmann::ordered_json x;
     x["id"] = i + 1;
     x["t"] = time_json(n.time);
-    x["p"] = support::json_round(n.p);
+    x["p"] = json_number(n.p);
     if (exact) x["p_exact"] = n.p_exact;
     nlohmann::ordered_json b = nlohmann::ordered_json::object();
-    for (size_t k = 0; k < n.bel.size(); ++k) b[n.bel[k].first] = support::json_round(n.bel[k].second);
+    for (size_t k = 0; k < n.bel.size(); ++k) b[n.bel[k].first] = json_number(n.bel[k].second);
     x["bel"] = b;
     if (exact) {
       nlohmann::ordered_json be = nlohmann::ordered_json::object();
@@ -109,7 +107,7 @@ void print_policy_json(const Policy& p, const std::string& program, bool exact) 
     for (auto& o : n.options) {
       nlohmann::ordered_json y;
       y["option"] = o.label;
-      y["value"] = support::json_round(o.value);
+      y["value"] = json_number(o.value);
       if (exact) y["exact"] = o.exact;
       opts.push_back(y);
     }

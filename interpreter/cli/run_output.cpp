@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ast/printer.hpp"
+#include "cli/json_number.hpp"
 #include "support/format.hpp"
 
 namespace pg::cli {
@@ -13,8 +14,7 @@ namespace {
 
 nlohmann::ordered_json value_json(ast::T t) {
   if (t->is_num()) {
-    if (t->num.exact() && t->num.is_integer()) return t->num.num();
-    return support::json_round(t->num.to_double());
+    return json_number(t->num);
   }
   if (t->op == ast::Op::True) return true;
   if (t->op == ast::Op::False) return false;
@@ -35,10 +35,7 @@ std::string truth_text(const domain::Domain& d, semantics::State s) {
   return out;
 }
 
-nlohmann::ordered_json time_json(const support::Num& t) {
-  if (t.exact() && t.is_integer()) return t.num();
-  return support::json_round(t.to_double());
-}
+nlohmann::ordered_json time_json(const support::Num& t) { return json_number(t); }
 
 }  // namespace
 
@@ -64,6 +61,9 @@ void RunPrinter::event(const online::Event& ev) {
   if (json_) {
     nlohmann::ordered_json j;
     j["t"] = time_json(ev.t);
+    // Under --exact every number also as its fraction: a time that is not an integer, and the beliefs.
+    const bool exact = support::exact_arithmetic();
+    if (exact && !ev.t.is_integer()) j["t_exact"] = ev.t.fraction();
     if (ev.source == "end") {
       j["event"] = "end";
       j["status"] = ev.status;
@@ -75,7 +75,7 @@ void RunPrinter::event(const online::Event& ev) {
       for (size_t i = 0; i < ev.options.size(); ++i) {
         nlohmann::ordered_json o;
         o["option"] = ev.options[i].first;
-        o["value"] = support::json_round(ev.options[i].second);
+        o["value"] = json_number(ev.options[i].second);
         if (i < ev.options_exact.size()) o["exact"] = ev.options_exact[i];
         opts.push_back(o);
       }
@@ -89,8 +89,13 @@ void RunPrinter::event(const online::Event& ev) {
       j["action"] = ast::show(ev.action);
       if (watch_) {
         nlohmann::ordered_json b = nlohmann::ordered_json::object();
-        for (auto& [k, v] : ev.bel) b[k] = support::json_round(v);
+        for (auto& [k, v] : ev.bel) b[k] = json_number(v);
         j["bel"] = b;
+        if (exact) {
+          nlohmann::ordered_json x = nlohmann::ordered_json::object();
+          for (auto& [k, v] : ev.bel_exact) x[k] = v;
+          j["bel_exact"] = x;
+        }
       }
     }
     out_ << j.dump() << "\n";

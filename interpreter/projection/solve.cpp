@@ -22,9 +22,7 @@ SolveOptions solve_options(const Limits& lim) {
   return o;
 }
 
-bool solve_better(double a, double b) {
-  return a - b > 1e-9 * std::max({1.0, std::fabs(a), std::fabs(b)});
-}
+bool solve_better(double a, double b) { return support::compare_doubles(a, b) > 0; }
 
 bool solve_better(const Rational& a, const Rational& b) { return a > b; }
 

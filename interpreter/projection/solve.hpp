@@ -36,7 +36,8 @@ SolveOptions solve_options(const Limits& lim);
 constexpr uint32_t kEntryNote = 0x80000000u;
 
 // True when value a is better than b: greater, beyond the §7 tolerance in
-// double mode (so a tie goes to the earlier option); exact under --exact.
+// double mode (support::compare_doubles, so a tie goes to the earlier
+// option); exact under --exact.
 bool solve_better(double a, double b);
 bool solve_better(const support::Rational& a, const support::Rational& b);
 
