@@ -23,6 +23,9 @@
 #include "check/checker.hpp"
 #include "cli/json_number.hpp"
 #include "cli/policy_output.hpp"
+#include "cli/repl_display.hpp"
+#include "cli/repl_model_change.hpp"
+#include "cli/repl_project_options.hpp"
 #include "cli/report_output.hpp"
 #include "cli/run_output.hpp"
 #include "grammar/parser.hpp"
@@ -45,7 +48,7 @@ using support::Num;
 using support::Rational;
 using syntax::SynKind;
 using syntax::SynTerm;
-using json = nlohmann::ordered_json;
+
 
 namespace {
 
@@ -54,6 +57,7 @@ enum class Cmd { Decl, Bel, Do, Observe, Time, Belief, Project, Run, Solve };
 Cmd classify(const SynTerm& c) {
   if (c.kind == SynKind::Atom && !c.quoted && c.name == "belief") return Cmd::Belief;
   if (c.kind == SynKind::Compound && c.args.size() == 3 && c.name == "solve") return Cmd::Solve;
+  if (c.kind == SynKind::Compound && c.args.size() == 2 && c.name == "project") return Cmd::Project;
   if (c.kind == SynKind::Compound && c.args.size() == 1) {
     if (c.name == "bel") return Cmd::Bel;
     if (c.name == "do") return Cmd::Do;
@@ -144,24 +148,6 @@ T fold_kernel(T t, T kernel_body, T kernel) {
     changed |= args.back() != a;
   }
   return changed ? ast::compound(t->name, args) : t;
-}
-
-// At most `max` characters (UTF-8 code points), with "…" when cut.
-std::string compact(const std::string& s, size_t max = 60) {
-  size_t count = 0;
-  for (size_t i = 0; i < s.size(); ++i) {
-    if ((static_cast<unsigned char>(s[i]) & 0xC0) == 0x80) continue;
-    if (count == max - 1) {
-      // Is there more than one code point left?
-      size_t rest = 0;
-      for (size_t j = i; j < s.size(); ++j)
-        if ((static_cast<unsigned char>(s[j]) & 0xC0) != 0x80) ++rest;
-      if (rest > 1) return s.substr(0, i) + "…";
-      return s;
-    }
-    ++count;
-  }
-  return s;
 }
 
 volatile std::sig_atomic_t g_child_running = 0;
@@ -255,9 +241,11 @@ struct Ops {
       j["source"] = source;
       j["action"] = ast::show(g);
       j["configurations"] = n;
+      s.add_watches(j);
       std::cout << j.dump() << "\n";
     } else {
       std::cout << text << "\n";
+      s.print_watch_lines();
     }
   }
 
@@ -268,7 +256,7 @@ struct Ops {
       case Cmd::Observe: return observe(s, c.args[0]);
       case Cmd::Time: return time(s, c.args[0]);
       case Cmd::Belief: return belief_table(s);
-      case Cmd::Project: return project(s, c.args[0]);
+      case Cmd::Project: return project(s, c.args[0], c.args.size() > 1 ? &c.args[1] : nullptr);
       case Cmd::Run: return run(s, c.args[0]);
       case Cmd::Solve: return solve(s, c);
       case Cmd::Decl: break;
@@ -447,10 +435,20 @@ struct Ops {
     for (auto& n : differ) head.push_back(n);
     head.push_back("process model");
     rows.push_back(head);
+    // Process models: kernelProc folded unless that makes two different
+    // models read the same; cut, but never two different ones to one text.
+    std::vector<std::string> models;
+    std::map<std::string, std::set<T>> by_text;
+    for (auto* en : es) by_text[ast::show(fold_kernel(en->ll, kernel_body, kernel))].insert(en->ll);
+    for (auto* en : es) {
+      std::string folded = ast::show(fold_kernel(en->ll, kernel_body, kernel));
+      models.push_back(by_text[folded].size() > 1 ? ast::show(en->ll) : folded);
+    }
+    models = distinct_cuts(models);
     for (size_t i = 0; i < es.size(); ++i) {
       std::vector<std::string> r{weight_text(es[i]->w, s.exact_)};
       for (auto& n : differ) r.push_back(ast::show(vals[n][i]));
-      r.push_back(compact(ast::show(fold_kernel(es[i]->ll, kernel_body, kernel))));
+      r.push_back(models[i]);
       rows.push_back(r);
     }
     std::vector<size_t> width(head.size(), 0);
@@ -473,7 +471,8 @@ struct Ops {
     return true;
   }
 
-  static bool project(Session& s, const SynTerm& arg) {
+  // project(P) and project(P, Options) (see repl_project_options.hpp).
+  static bool project(Session& s, const SynTerm& arg, const SynTerm* opts) {
     const domain::Domain& d = *s.st_.model->d;
     support::Diagnostics diags;
     T p = domain::lower(arg, diags);
@@ -481,12 +480,26 @@ struct Ops {
     bool closed = !diags.has_errors() && uses_bel(d, p, seen);
     check::check_program_term(d, arg, closed, diags);
     if (!lower(s, arg, diags, p)) return false;
-    std::vector<projection::QuerySpec> qs;
-    for (auto& q : d.queries) qs.push_back({q.name, q.expr});
+    ProjectOptions po;
+    po.queries = domain_queries(d);
+    if (opts) {
+      if (!read_project_options(d, *s.st_.model->e, cur(s)->entries[0].s, s.st_.now, *opts, po, diags)) {
+        s.print_diags(diags);
+        return false;
+      }
+      s.print_diags(diags);  // warnings
+    }
+    const std::vector<projection::QuerySpec>& qs = po.queries;
+    // A query about beliefs needs the controller's belief at the end of each
+    // run: a closed-loop projection (P itself need not be a GOLOG_rp program).
+    for (auto& q : qs) {
+      std::unordered_set<const domain::ProcDecl*> qseen;
+      if (uses_bel(d, q.expr, qseen)) closed = true;
+    }
     return guarded(s.interactive_, [&]() -> bool {
       try {
         projection::Report r = projection::project_from_belief<W>(*s.st_.model->e, upd(s), cur(s), p, closed,
-                                                                  projection::Limits{}, qs, s.exact_);
+                                                                  po.lim, qs, s.exact_);
         r.program = ast::show(p);
         if (s.json_) {
           print_json(r, s.exact_, false);
@@ -546,7 +559,8 @@ struct Ops {
         const auto& truth = b->entries[pick];
         online::RunOptions ro;
         ro.seed = s.seed_;
-        RunPrinter pr(d, s.json_, false);
+        for (auto& w : s.st_.watches) ro.watch.push_back({w.text, w.f});  // as pgolog run --watch
+        RunPrinter pr(d, s.json_, !ro.watch.empty());
         if (s.json_) {
           pr.start(ast::show(p), "<repl>", "sim", s.seed_, truth.s);
         } else {
@@ -693,15 +707,23 @@ bool Session::apply_domain_change(std::vector<Source> srcs, size_t first_new, co
   std::vector<std::string> redefined;
   auto m = build(srcs, first_new, redefined);
   if (!m) return false;
-  bool moved = !st_.history.empty() || st_.now != Num(0);
+  // Whether the new files change the model: by their clauses.
+  std::string why;
+  for (size_t i = first_new; i < srcs.size() && why.empty(); ++i) {
+    support::Diagnostics ignored;
+    auto cl = syntax::parse_file(srcs[i].id, ignored);
+    std::vector<const SynTerm*> ptrs;
+    for (auto& c : cl) ptrs.push_back(&c);
+    why = model_change(*st_.model->d, *m->d, ptrs);
+  }
   st_.sources = std::move(srcs);
-  st_.model = m;
-  reset_belief();
   for (auto& w : what) message(w);
   for (auto& r : redefined) message("redefined " + r);
-  if (moved) message("belief reset to the initial belief (t=0)");
+  install_model(m, why);
   return true;
 }
+
+
 
 bool Session::start(const std::vector<std::string>& files) {
   std::vector<Source> srcs;
@@ -758,13 +780,19 @@ void Session::print_help() {
       "  time(T).                 advance the clock to T (tUpdate(T))\n"
       "  belief.                  the belief state: weight, differing fluents, process model\n"
       "  project(P).              project program P from the current belief\n"
+      "  project(P, [horizon(T), max_steps(N), query(F)]).   ... with options\n"
       "  run(P).                  run P online against a simulated world drawn from the belief\n"
       "  solve(P, H, U).          the policy's value and the option values at P's first choice point\n"
-      "  proc(...). fluent(...).  any declaration adds to the domain (and resets the belief)\n"
+      "  proc(...). fluent(...).  any declaration adds to the domain; one that changes the\n"
+      "                           model (not a procedure of the plan, a query) resets the belief\n"
       "meta commands:\n"
       "  :load FILE               load another file\n"
       "  :reload                  re-read the loaded files (drops clauses typed in)\n"
       "  :reset                   back to the initial belief at t=0\n"
+      "  :undo                    take back the last do, observe or time\n"
+      "  :watch F                 print bel(F) after every command that changes the belief\n"
+      "  :watch                   list the watched formulas\n"
+      "  :unwatch F, :unwatch     stop watching F, or every formula\n"
       "  :exact                   toggle exact rational arithmetic\n"
       "  :seed N                  random seed of run(P) (default 0)\n"
       "  :format json|text        output format\n"
@@ -870,8 +898,12 @@ bool Session::meta(const std::string& line, uint32_t id) {
     if (!no_arg()) return false;
     reset_belief();
     message("belief reset to the initial belief (t=0)");
+    print_watches();
     return true;
   }
+  if (cmd == ":undo" || cmd == ":u") return no_arg() && undo(cmd_loc);
+  if (cmd == ":watch" || cmd == ":w") return watch(arg, arg_loc, id);
+  if (cmd == ":unwatch") return unwatch(arg, arg_loc, id);
   if (cmd == ":load" || cmd == ":l") {
     std::string path = arg;
     if (path.size() >= 2 && (path[0] == '\'' || path[0] == '"') && path.back() == path[0])
@@ -946,10 +978,10 @@ bool Session::clauses(uint32_t id) {
       auto m = build(srcs, srcs.size() - 1, redefined);
       ok = m != nullptr;
       if (ok) {
-        bool moved = !st_.history.empty() || st_.now != Num(0);
+        std::vector<const SynTerm*> added;
+        for (size_t k : pending) added.push_back(&cl[k]);
+        std::string why = model_change(*st_.model->d, *m->d, added);
         st_.sources = srcs;
-        st_.model = m;
-        reset_belief();
         for (auto& w : plain) {
           bool defines = w[0] == 'D';
           std::string desc = w.substr(2);
@@ -957,7 +989,7 @@ bool Session::clauses(uint32_t id) {
                     std::find(redefined_domains.begin(), redefined_domains.end(), desc) != redefined_domains.end();
           message((defines ? (re ? "redefined " : "defined ") : "added ") + desc);
         }
-        if (moved) message("belief reset to the initial belief (t=0)");
+        install_model(m, why);
       }
     }
     pending.clear();
