@@ -113,7 +113,7 @@ int cmd_project(const std::vector<std::string>& args) {
       ("explain", "say where the mass that is not final went: blocked runs' waiting tests and impossible actions, cut runs' positions")
       ("set", po::value<std::vector<std::string>>(), "Name=V: give parameter Name (a param/2 clause) the value V; repeatable")
       ("sweep", po::value<std::string>(), "Name=LO:HI:STEP or Name=V1,V2,...: project once per value of parameter Name (one table, a row per value)")
-      ("max-configs", po::value<uint64_t>(), "stop with an error once N configurations are live")
+      ("max-configs", po::value<uint64_t>(), "stop with an error once N configurations are live, or (solve) after N decision nodes (default 1000000)")
       ("no-merge", "enumerate runs without merging equal configurations (the naive method)")
       ("stats", "print configurations, transitions, merges, peak configurations, peak memory, seconds")
       ("format", po::value<std::string>()->default_value("text"), "output format: text or json")
@@ -250,6 +250,17 @@ int cmd_project(const std::vector<std::string>& args) {
       if (secs > 10 && secs < 12.5)
         std::cerr << "\npgolog project: note: if the program can loop forever, give --horizon T or --max-steps N (Ctrl-C stops)\n";
     };
+  bool solve_noted = false;
+  lim.on_solve_progress = [&](uint64_t nodes, uint64_t hits, double secs) {
+    if (tty) {
+      std::cerr << fmt::format("\rsolving: {} decision nodes, {} memo hits, {:.0f} s   ", nodes, hits, secs);
+      progress_shown = true;
+    } else if (secs > 10 && !solve_noted) {
+      solve_noted = true;
+      std::cerr << "pgolog project: note: still solving after 10 s (" << nodes
+                << " decision nodes); a shorter solve horizon, or --max-configs N, bounds it\n";
+    }
+  };
   std::vector<ProjectCase> cases;
   for (auto& l : loaded) {
     try {

@@ -31,6 +31,10 @@ nlohmann::ordered_json stats_json(const projection::Stats& s, bool full) {
     j["collected"] = s.collected;
     j["collections"] = s.collections;
   }
+  if (s.decision_nodes || s.memo_hits) {
+    j["decision_nodes"] = s.decision_nodes;
+    j["memo_hits"] = s.memo_hits;
+  }
   j["seconds"] = s.seconds;
   return j;
 }
@@ -98,6 +102,10 @@ nlohmann::ordered_json report_json(const Report& r, bool exact, bool full_stats,
   for (auto& q : r.queries) qs.push_back(query_json(q, exact));
   j["queries"] = qs;
   if (r.explain) j["explain"] = explain_json(*r.explain, exact);
+  if (r.policy_value) {
+    j["policy_value"] = json_number(*r.policy_value);
+    if (exact) j["policy_value_exact"] = r.policy_value_exact;
+  }
   j["stats"] = stats_json(r.stats, full_stats);
   if (traces) j["traces"] = *traces;
   return j;
@@ -163,6 +171,7 @@ void print_text(const Report& r, const std::string& file, size_t nstarts, bool e
       std::cout << fmt::format("  {:<{}}  {:<{}}  {:<11}  {}\n", q.name, w, q.formula, wf, kind, v);
     }
   }
+  if (r.policy_value) std::cout << "policy value  " << with_exact(*r.policy_value, r.policy_value_exact, exact) << "\n";
   if (stats) {
     auto& s = r.stats;
     std::cout << fmt::format(
@@ -175,6 +184,8 @@ void print_text(const Report& r, const std::string& file, size_t nstarts, bool e
                             : std::string(),
         s.peak_rss_kb, s.terms, s.states,
         s.collected, s.collections, s.seconds);
+    if (s.decision_nodes || s.memo_hits)
+      std::cout << fmt::format("  decision nodes       {}\n  memo hits            {}\n", s.decision_nodes, s.memo_hits);
   }
 }
 

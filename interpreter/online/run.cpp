@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <thread>
+#include <type_traits>
 
 #include "ast/printer.hpp"
 #include "online/env_message.hpp"
@@ -47,6 +48,29 @@ void sleep_until_or_interrupt(std::chrono::steady_clock::time_point due) {
     pollfd pf{support::interrupt_fd(), POLLIN, 0};
     poll(&pf, 1, static_cast<int>(std::min<int64_t>(left, 1000000)));
   }
+}
+
+projection::Limits solve_limits(const RunOptions& opt) {
+  projection::Limits l;
+  l.max_configs = opt.max_configs;
+  return l;
+}
+
+// The choice event of decision `id`: every option's value and the option taken.
+template <class W>
+Event choice_event(projection::Solver<W>& sv, uint32_t id) {
+  const auto& d = sv.decision(id);
+  Event ev;
+  ev.t = d.time;
+  ev.source = "choice";
+  ev.action = d.choice;
+  for (size_t i = 0; i < d.labels.size(); ++i) {
+    const W& v = sv.value_node(d.values[i]).value;
+    ev.options.push_back({ast::show(d.labels[i]), support::to_double(v)});
+    if constexpr (std::is_same_v<W, Rational>) ev.options_exact.push_back(support::exact_text(v));
+  }
+  ev.chosen = ast::show(d.labels[d.best]);
+  return ev;
 }
 
 Num next_tick(const Num& now, const Num& dt) {
@@ -119,7 +143,7 @@ std::vector<std::pair<std::string, T>> visible_fluents(const domain::Domain& d, 
 template <class W>
 RunResult<W> run_sim(semantics::Engine& e, belief::Updater<W>& u, belief::Belief<W> b0, State truth_state,
                      T truth_ll, T prog, const RunOptions& opt, const EventSink& sink) {
-  projection::ClosedStepper<W> st(e, u);
+  projection::ClosedStepper<W> st(e, u, projection::solve_options(solve_limits(opt)));
   RunResult<W> res;
   Config c{ast::compound(ast::names().withpol, {truth_ll, prog}), truth_state, b0, 0};
   std::mt19937_64 g(projection::mix_seed(opt.seed, 0));
@@ -155,6 +179,8 @@ RunResult<W> run_sim(semantics::Engine& e, belief::Updater<W>& u, belief::Belief
         ev.action = p->arg(0);
         sink(ev);
       }
+      for (uint32_t note : r.notes)
+        if (!(note & projection::kEntryNote)) sink(choice_event(st.solver(), note));
       switch (r.kind) {
         case Resolution::Final:
           finish("final", r.at);
@@ -260,6 +286,7 @@ template <class W>
 RunResult<W> run_env(semantics::Engine& e, belief::Updater<W>& u, belief::Belief<W> b0, State observed_state,
                      T prog, const RunOptions& opt, const EventSink& sink) {
   RunResult<W> res;
+  projection::ClosedStepper<W> st(e, u, projection::solve_options(solve_limits(opt)));  // decides choice points
   EnvProcess child;
   std::string err;
   State s = observed_state;
@@ -323,6 +350,12 @@ RunResult<W> run_env(semantics::Engine& e, belief::Updater<W>& u, belief::Belief
           }
         }
         p = tr.prog;
+        continue;
+      }
+      if (tr.kind == TurnKind::Choice) {
+        std::vector<uint32_t> notes;
+        p = st.decide(b, s, tr, notes);
+        sink(choice_event(st.solver(), notes.back()));
         continue;
       }
       if (tr.kind == TurnKind::Step) {

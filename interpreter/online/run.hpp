@@ -31,6 +31,7 @@ struct RunOptions {
   std::string env_command;                       // non-empty: external environment
   std::optional<double> env_timeout;             // --env-timeout S: seconds of silence that end the run
   size_t particles = 0;                          // > 0: particle belief (--particles N)
+  std::optional<uint64_t> max_configs;           // bounds solve's decision nodes and configurations
 };
 
 // One observable event of a run.
@@ -40,6 +41,11 @@ struct Event {
   T action = nullptr;  // the ground action (print: the printed term)
   std::vector<std::pair<std::string, double>> bel;  // --watch values after the event
   std::vector<std::pair<std::string, std::string>> bel_exact;
+  // choice events (solve, LANGUAGE.md §8): each option's label and value
+  // from the controller's belief, and the option taken
+  std::vector<std::pair<std::string, double>> options;
+  std::vector<std::string> options_exact;
+  std::string chosen;
   // end / start events
   std::string status;  // final | blocked | cut | error | interrupted
   std::string message; // error text

@@ -83,9 +83,15 @@ Report report_from_sums(const domain::Domain& d, const std::vector<Sums<W>>& par
   std::vector<std::map<DistValue, W, DistLess>> dist(qs.size());
   bool explained = false;
   ExplainSums<W> explain;
+  W policy{};
+  bool has_policy = false;
   for (auto& p : parts) {
     explained = explained || p.explained;
     explain.add(p.explain);
+    policy += p.policy;
+    has_policy = has_policy || p.has_policy;
+    r.stats.decision_nodes += p.stats.decision_nodes;
+    r.stats.memo_hits += p.stats.memo_hits;
     final += p.final;
     blocked += p.blocked;
     cut += p.cut;
@@ -114,6 +120,11 @@ Report report_from_sums(const domain::Domain& d, const std::vector<Sums<W>>& par
   r.final = support::to_double(fin);
   r.blocked = support::to_double(blk);
   r.cut = support::to_double(ct);
+  if (has_policy) {
+    W pv = policy / total;
+    r.policy_value = support::to_double(pv);
+    if (exact) r.policy_value_exact = support::exact_text(pv);
+  }
   if (exact) {
     r.final_exact = support::exact_text(fin);
     r.blocked_exact = support::exact_text(blk);

@@ -47,6 +47,11 @@ struct Report {
   std::optional<uint64_t> samples;
   std::optional<uint64_t> seed;
   std::optional<Explanation> explain;  // --explain
+  // solve (LANGUAGE.md §8): the expected value of U at the end of the solve
+  // under the optimal policy, over all runs (a run that never begins a solve
+  // adds 0; several solves on one run add up); nullopt without solve.
+  std::optional<double> policy_value;
+  std::string policy_value_exact;
 };
 
 // The additive parts of a report: masses and, per query, the mass where a
@@ -66,6 +71,8 @@ struct Sums {
   Stats stats;
   bool explained = false;  // --explain: `explain` holds the blocked and cut ends
   ExplainSums<W> explain;
+  W policy{};  // sum of mass * value over the solves begun
+  bool has_policy = false;
 };
 
 template <class W>
