@@ -10,7 +10,7 @@ using syntax::SynTerm;
 
 namespace {
 
-const char* kExpected = "expected horizon(T), max_steps(N) or query(F)";
+const char* kExpected = "expected horizon(T), max_steps(N), query(F) or explain";
 
 bool bad(support::Diagnostics& diags, support::Loc loc, const std::string& msg) {
   diags.error(loc, msg);
@@ -85,6 +85,8 @@ bool read_project_options(const domain::Domain& d, semantics::Engine& e, semanti
       if (steps) return bad(diags, o->loc, "max_steps(N) is given twice");
       steps = true;
       if (!read_max_steps(o->args[0], out, diags)) return false;
+    } else if (o->kind == SynKind::Atom && !o->quoted && o->name == "explain") {
+      out.lim.explain = true;  // where the mass that is not final went (CLI.md "Analysis")
     } else if (unary && o->name == "query") {
       if (!queries) out.queries.clear();
       queries = true;

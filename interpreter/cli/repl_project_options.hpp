@@ -1,5 +1,6 @@
 // The options of the REPL's project(P, Options): horizon(T), max_steps(N),
-// query(F) (repeatable), in a list.
+// query(F) (repeatable) and explain (CLI.md "Analysis": where the mass that
+// is not final went), in a list.
 #pragma once
 #include <vector>
 

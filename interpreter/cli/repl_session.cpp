@@ -786,7 +786,7 @@ void Session::print_help() {
       "  time(T).                 advance the clock to T (tUpdate(T))\n"
       "  belief.                  the belief state: weight, differing fluents, process model\n"
       "  project(P).              project program P from the current belief\n"
-      "  project(P, [horizon(T), max_steps(N), query(F)]).   ... with options\n"
+      "  project(P, [horizon(T), max_steps(N), query(F), explain]).  ... with options\n"
       "  run(P).                  run P online against a simulated world drawn from the belief\n"
       "  solve(P, H, U).          the policy's value and the option values at P's first choice point\n"
       "  proc(...). fluent(...).  any declaration adds to the domain; one that changes the\n"
