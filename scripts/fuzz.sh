@@ -30,6 +30,11 @@ seed_env() {  # seed DIR: protocol lines (the first byte picks the chunk size)
   printf '\x07%s\n\n%s' '{"type":"reply","id":"fork","value":true}' '{"type":"time","t":1e3}' > "$1/chunks"
 }
 
+# PGOLOG_FUZZ_SEED=N fixes libFuzzer's random seed (scripts/test.sh sets 1, so
+# that CI replays the same mutation sequence on every run); unset, each run
+# draws a new seed, which is what a campaign wants.
+seedarg=()
+[ -n "${PGOLOG_FUZZ_SEED:-}" ] && seedarg=(-seed="$PGOLOG_FUZZ_SEED")
 failed=0
 mkdir -p "$dir/crashes"
 for t in "${targets[@]}"; do
@@ -45,7 +50,7 @@ for t in "${targets[@]}"; do
   set +e
   ASAN_OPTIONS=detect_leaks=0:allocator_may_return_null=1 UBSAN_OPTIONS=print_stacktrace=1 \
     "$dir/tests/fuzz/$t" -max_total_time="$secs" -max_len=4096 -timeout=20 -rss_limit_mb=3072 -print_final_stats=1 \
-    -artifact_prefix="$dir/crashes/$t-" "${dict[@]}" "$corpus" "$seeds" > "$log" 2>&1
+    -artifact_prefix="$dir/crashes/$t-" "${seedarg[@]}" "${dict[@]}" "$corpus" "$seeds" > "$log" 2>&1
   rc=$?
   set -e
   execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo "?")

@@ -9,7 +9,8 @@ jobs=$(nproc 2>/dev/null || echo 2)
 scripts/build.sh release
 (cd build && ctest --output-on-failure -j "$jobs")
 if [ "${PGOLOG_SKIP_FUZZ:-0}" != 1 ]; then
-  scripts/fuzz.sh 15  # each libFuzzer target for 15 s; fails on any crash (docs/fuzzing.md)
+  # each libFuzzer target for 15 s from a fixed seed; fails on any crash (docs/fuzzing.md)
+  PGOLOG_FUZZ_SEED=1 scripts/fuzz.sh 15
 fi
 if [ "${PGOLOG_SKIP_ASAN:-0}" != 1 ]; then
   scripts/build.sh asan
