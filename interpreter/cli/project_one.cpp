@@ -94,10 +94,6 @@ ProjectResult project_one(const domain::Domain& d, const std::string& main,
     belief::Updater<double> u(e);
     projection::ClosedStepper<double> st(e, u);
     traces = runs(st, projection::closed_loop_starts(u, init, prog));
-  } else if (auto classes = projection::never_meeting_classes(d, init); !o.no_merge && classes.size() > 1) {
-    // Initial situations that can never meet are projected class by class.
-    r = o.exact ? projection::project_exact_by_class<support::Rational>(d, init, classes, prog, lim, qs, true)
-                : projection::project_exact_by_class<double>(d, init, classes, prog, lim, qs, false);
   } else {
     projection::PlainStepper st(e);
     std::vector<projection::Start> starts;
