@@ -38,9 +38,10 @@ Policy build_policy(semantics::Engine& e, belief::Updater<W>& u, const std::vect
     value += w * v.value;
     has_value = true;
     for (auto& [d, p] : v.next) {
-      auto it = std::find_if(first.begin(), first.end(), [&](auto& x) { return x.first == d; });
+      auto id = d;  // clang 14 cannot capture a structured binding
+      auto it = std::find_if(first.begin(), first.end(), [&](auto& x) { return x.first == id; });
       if (it == first.end())
-        first.push_back({d, w * p});
+        first.push_back({id, w * p});
       else
         it->second += w * p;
     }
