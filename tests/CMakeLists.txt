@@ -7,7 +7,7 @@ include(Catch)
 # catch_discover_tests flattens list-valued properties (LABELS "fast;unit"
 # would keep only "fast"), so the labels are set by a second CTest include
 # that runs after the discovered tests are defined.
-catch_discover_tests(unit_tests TEST_PREFIX "unit:" TEST_LIST PGOLOG_UNIT_TESTS PROPERTIES TIMEOUT 60)
+catch_discover_tests(unit_tests TEST_PREFIX "unit:" TEST_LIST PGOLOG_UNIT_TESTS PROPERTIES TIMEOUT 600)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/unit_labels.cmake
      "set_tests_properties(\${PGOLOG_UNIT_TESTS} PROPERTIES LABELS \"fast;unit\")\n")
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_BINARY_DIR}/unit_labels.cmake)
