@@ -299,6 +299,7 @@ const Names& names() {
     r.all = sym("all");
     r.withpol = sym("withPol");
     r.solving = sym("$solving");
+    r.closed_loop = sym("$closedLoop");
     return r;
   }();
   static bool terms_done = false;
@@ -346,7 +347,7 @@ Op classify(Kind kind, Sym name, size_t arity) {
       if (s == "if") return Op::If;
       if (s == "while") return Op::While;
       if (s == "prob") return Op::Prob;
-      if (s == "withPol") return Op::WithPol;
+      if (s == "withPol" || s == "$closedLoop") return Op::WithPol;  // $closedLoop(World, Controller): closed_loop.hpp
       if (s == "conc") return Op::Conc;
       if (s == "let") return Op::Let;
       if (s == "foreach") return Op::Foreach;

@@ -115,7 +115,7 @@ bool list_elems(T t, std::vector<T>& out);
 struct Names {
   Sym nil, cons, true_, false_, start, reg, fork, question, colon, assign;
   Sym send, reply, tupdate, tosshead, tosstail, set, clip, assign_act;
-  Sym main, kernel, kernel_dispatch, bel, btest, some, all, withpol, solving;
+  Sym main, kernel, kernel_dispatch, bel, btest, some, all, withpol, solving, closed_loop;
   T t_nil, t_true, t_false, t_start, t_tosshead, t_tosstail;
 };
 const Names& names();

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "ast/printer.hpp"
+#include "semantics/walk.hpp"
 
 namespace pg::belief {
 
@@ -111,46 +112,48 @@ Belief<W> Updater<W>::initial(const std::vector<std::pair<Num, State>>& init) {
   return mark(make(std::move(es)), nullptr);
 }
 
+namespace {
+// Process models are run without a belief (they do not appeal to beliefs);
+// the engine's belief is restored however the update ends.
+struct NoBelief {
+  semantics::Engine& e;
+  const semantics::BeliefView* saved;
+  explicit NoBelief(semantics::Engine& en) : e(en), saved(en.belief()) { e.set_belief(nullptr); }
+  ~NoBelief() { e.set_belief(saved); }
+  NoBelief(const NoBelief&) = delete;
+  NoBelief& operator=(const NoBelief&) = delete;
+};
+}  // namespace
+
 template <class W>
 void Updater<W>::advance_entry(const Entry<W>& en, const Num& t, std::vector<Entry<W>>& out) {
   struct Item {
     T p;
     State s;
     W w;
+    semantics::InstantGuard guard;  // the run's configurations at its time point
   };
-  std::vector<Item> stack{{en.ll, en.s, en.w}};
-  const semantics::BeliefView* saved = e_.belief();
-  e_.set_belief(nullptr);  // process models do not appeal to beliefs
-  size_t work = 0;
+  std::vector<Item> stack{{en.ll, en.s, en.w, semantics::InstantGuard{false}}};
+  NoBelief no_belief(e_);
   while (!stack.empty()) {
     Item it = std::move(stack.back());
     stack.pop_back();
-    size_t silent = 0;
     for (;;) {
-      if (++work > 10000000) {
-        e_.set_belief(saved);
-        throw RuntimeError{ast::loc_of(it.p), "no progress: a process model takes more than 10000000 steps without time passing"};
-      }
-      semantics::Turn tr = e_.turn(it.p, it.s);
-      if (tr.kind == TurnKind::Silent) {
-        it.p = tr.prog;
-        if (++silent > 1000000) {
-          e_.set_belief(saved);
-          throw RuntimeError{ast::loc_of(it.p), "no progress: a process model loops without executing an action"};
-        }
-        continue;
-      }
-      if (tr.kind == TurnKind::Choice) {
-        e_.set_belief(saved);
+      semantics::Walk w = semantics::walk(e_, it.p, it.s);
+      if (w.error) throw std::move(*w.error);
+      it.p = w.prog;
+      const semantics::Turn& tr = w.turn;
+      if (tr.kind == TurnKind::Choice)
         throw RuntimeError{ast::loc_of(tr.choice), "the choice point '" + ast::show(tr.choice).substr(0, 60) +
                                                        "' is in a process model: only the controller's solve decides choices"};
-      }
-      if (tr.kind == TurnKind::Done || (tr.kind == TurnKind::Wait && (!tr.wake || t < *tr.wake))) {
+      if (tr.kind == TurnKind::Done || tr.kind == TurnKind::Silent ||
+          (tr.kind == TurnKind::Wait && (!tr.wake || t < *tr.wake))) {
         out.push_back(Entry<W>{semantics::with_start(it.s, t), it.p, it.w});
         break;
       }
       if (tr.kind == TurnKind::Wait) {
         it.s = semantics::with_start(it.s, *tr.wake);
+        it.guard.new_instant();
         continue;
       }
       // Step: stop before a reply; otherwise execute (branching on prob).
@@ -158,12 +161,14 @@ void Updater<W>::advance_entry(const Entry<W>& en, const Num& t, std::vector<Ent
         out.push_back(Entry<W>{semantics::with_start(it.s, t), it.p, it.w});
         break;
       }
-      for (int i = tr.n; i-- > 0;)
-        stack.push_back(Item{tr.br[i].prog, tr.br[i].s, it.w * support::weight_from<W>(tr.br[i].p)});
+      for (int i = tr.n; i-- > 0;) {
+        Item child{tr.br[i].prog, tr.br[i].s, it.w * support::weight_from<W>(tr.br[i].p), it.guard};
+        if (auto err = child.guard.step(e_, child.p, child.s, nullptr, it.s->start)) throw std::move(*err);
+        stack.push_back(std::move(child));
+      }
       break;
     }
   }
-  e_.set_belief(saved);
 }
 
 template <class W>
@@ -199,22 +204,17 @@ std::optional<Belief<W>> Updater<W>::observe(Belief<W> b, T reply, const Num& t)
   }
   Belief<W> a = advance(b, t);
   std::vector<Entry<W>> out;
-  const semantics::BeliefView* saved = e_.belief();
-  e_.set_belief(nullptr);
-  for (auto& en : a->entries) {
-    T p = en.ll;
-    for (size_t silent = 0;; ++silent) {
-      semantics::Turn tr = e_.turn(p, en.s);
-      if (tr.kind == TurnKind::Silent && silent < 1000000) {
-        p = tr.prog;
-        continue;
-      }
+  {
+    NoBelief no_belief(e_);
+    for (auto& en : a->entries) {
+      // Keeps the entries that are about to execute exactly this reply.
+      semantics::Walk w = semantics::walk(e_, en.ll, en.s);
+      if (w.error) throw std::move(*w.error);
+      const semantics::Turn& tr = w.turn;
       if (tr.kind == TurnKind::Step && tr.n == 1 && tr.br[0].action == reply)
         out.push_back(Entry<W>{tr.br[0].s, tr.br[0].prog, en.w});
-      break;
     }
   }
-  e_.set_belief(saved);
   if (particles_ && approx_.count(a)) {
     W kept{};
     for (auto& en : out) kept += en.w;

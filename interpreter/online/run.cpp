@@ -14,6 +14,7 @@
 #include "online/env_message.hpp"
 #include "online/env_process.hpp"
 #include "projection/closed_loop.hpp"
+#include "projection/run_walker.hpp"
 #include "projection/sampling.hpp"
 #include "support/format.hpp"
 #include "support/interrupt.hpp"
@@ -24,7 +25,6 @@ namespace pg::online {
 using projection::Config;
 using projection::Resolution;
 using semantics::RuntimeError;
-using semantics::TurnKind;
 using support::Rational;
 
 namespace {
@@ -145,17 +145,17 @@ RunResult<W> run_sim(semantics::Engine& e, belief::Updater<W>& u, belief::Belief
                      T truth_ll, T prog, const RunOptions& opt, const EventSink& sink) {
   projection::ClosedStepper<W> st(e, u, projection::solve_options(solve_limits(opt)));
   RunResult<W> res;
-  Config c{ast::compound(ast::names().withpol, {truth_ll, prog}), truth_state, b0, 0};
+  Config c{projection::closed_program(truth_ll, prog), truth_state, b0, 0};
   std::mt19937_64 g(projection::mix_seed(opt.seed, 0));
   auto wall0 = std::chrono::steady_clock::now();
   Num t0 = truth_state->start;
-  Num last_time = t0;
-  uint64_t same_time = 0;  // steps since time last moved (a loop without progress)
+  projection::RunWalker run(st, std::nullopt, opt.max_steps);
   auto finish = [&](const char* status, const Config& at) {
     res.status = status;
     res.truth = at.s;
     res.belief = static_cast<belief::Belief<W>>(at.aux);
     res.t = at.s->start;
+    res.steps = run.steps();
     Event ev;
     ev.t = at.s->start;
     ev.source = "end";
@@ -171,7 +171,8 @@ RunResult<W> run_sim(semantics::Engine& e, belief::Updater<W>& u, belief::Belief
         finish("interrupted", c);
         return res;
       }
-      Resolution r = st.resolve(c);
+      projection::RunWalker::Move m = run.next(c, [&] { return uniform(g); });
+      const Resolution& r = m.res;
       for (T p : r.printed) {
         Event ev;
         ev.t = c.s->start;  // silent steps take no time (r.at of a jump is already at the wake time)
@@ -181,14 +182,20 @@ RunResult<W> run_sim(semantics::Engine& e, belief::Updater<W>& u, belief::Belief
       }
       for (uint32_t note : r.notes)
         if (!(note & projection::kEntryNote)) sink(choice_event(st.solver(), note));
-      switch (r.kind) {
-        case Resolution::Final:
+      switch (m.kind) {
+        case projection::RunWalker::Kind::Error:
+          throw *r.error;
+        case projection::RunWalker::Kind::Final:
           finish("final", r.at);
           return res;
-        case Resolution::Blocked:
+        case projection::RunWalker::Kind::Blocked:
           finish("blocked", r.at);
           return res;
-        case Resolution::Jump: {
+        case projection::RunWalker::Kind::CutSteps:
+          finish("cut", r.at);
+          return res;
+        case projection::RunWalker::Kind::CutHorizon:  // not given a horizon: the jump decides (after the tick)
+        case projection::RunWalker::Kind::Jump: {
           Num t = r.time;
           Config next = r.at;
           if (opt.clock == Clock::Tick) {
@@ -211,26 +218,8 @@ RunResult<W> run_sim(semantics::Engine& e, belief::Updater<W>& u, belief::Belief
           c = next;
           continue;
         }
-        case Resolution::Step: {
-          if (opt.max_steps && res.steps >= *opt.max_steps) {
-            finish("cut", r.at);
-            return res;
-          }
-          if (r.at.s->start == last_time) {
-            if (++same_time > 1000000) {
-              std::string what = "the program";
-              support::Loc l = projection::describe_loop(r.at.prog, what);
-              throw semantics::RuntimeError{
-                  l, "no progress: " + what + " takes more than 1000000 steps without time passing (an infinite loop?)"};
-            }
-          } else {
-            last_time = r.at.s->start;
-            same_time = 0;
-          }
-          ++res.steps;
-          int pick = r.n - 1;
-          if (r.n == 2) pick = uniform(g) < r.ch[0].p.to_double() ? 0 : 1;
-          const projection::Child& ch = r.ch[pick];
+        case projection::RunWalker::Kind::Step: {
+          const projection::Child& ch = r.ch[m.pick];
           c = ch.c;
           if (ch.action && (ch.controller || e.is_reply(ch.action))) {
             Event ev;
@@ -291,9 +280,11 @@ RunResult<W> run_env(semantics::Engine& e, belief::Updater<W>& u, belief::Belief
   std::string err;
   State s = observed_state;
   belief::Belief<W> b = b0;
-  T p = prog;
+  T p = projection::closed_program(ast::names().t_nil, prog);
+  projection::RunWalker run(st, std::nullopt, opt.max_steps);
   auto finish = [&](const char* status) {
     res.status = status;
+    res.steps = run.steps();
     res.truth = nullptr;
     res.belief = b;
     res.t = s->start;
@@ -328,49 +319,37 @@ RunResult<W> run_env(semantics::Engine& e, belief::Updater<W>& u, belief::Belief
   try {
     for (;;) {
       if (support::interrupt_signal()) return interrupted();
-      belief::View<W> view(u, b);
-      e.set_belief(&view);
-      semantics::Turn tr = e.turn(p, s);
-      std::vector<T> prints;
-      if (tr.kind == TurnKind::Silent && tr.printed) e.prints_of(tr.printed, s, prints);  // may read bel
-      e.set_belief(nullptr);
-      if (tr.kind == TurnKind::Done) {
-        finish("final");
-        child.stop(false);
-        return res;
+      // The controller's moves, through the same stepper as the simulated
+      // world (with no world model: the environment is the world).
+      projection::RunWalker::Move m = run.next(Config{p, s, b, 0}, [&] { return uniform(g); });
+      const Resolution& r = m.res;
+      for (T pr : r.printed) {
+        Event ev;
+        ev.t = s->start;
+        ev.source = "print";
+        ev.action = pr->arg(0);
+        sink(ev);
       }
-      if (tr.kind == TurnKind::Silent) {
-        {
-          for (T pr : prints) {
-            Event ev;
-            ev.t = s->start;
-            ev.source = "print";
-            ev.action = pr->arg(0);
-            sink(ev);
-          }
-        }
-        p = tr.prog;
-        continue;
-      }
-      if (tr.kind == TurnKind::Choice) {
-        std::vector<uint32_t> notes;
-        p = st.decide(b, s, tr, notes);
-        sink(choice_event(st.solver(), notes.back()));
-        continue;
-      }
-      if (tr.kind == TurnKind::Step) {
-        if (opt.max_steps && res.steps >= *opt.max_steps) {
+      for (uint32_t note : r.notes)
+        if (!(note & projection::kEntryNote)) sink(choice_event(st.solver(), note));
+      p = r.at.prog;
+      std::optional<Num> wake;
+      switch (m.kind) {
+        case projection::RunWalker::Kind::Error:
+          throw *r.error;
+        case projection::RunWalker::Kind::Final:
+          finish("final");
+          child.stop(false);
+          return res;
+        case projection::RunWalker::Kind::CutSteps:
           finish("cut");
           return res;
-        }
-        ++res.steps;
-        int pick = tr.n - 1;
-        if (tr.n == 2) pick = uniform(g) < tr.br[0].p.to_double() ? 0 : 1;
-        const semantics::Branch& br = tr.br[pick];
-        p = br.prog;
-        s = br.s;
-        if (br.action) {
-          b = u.act(b, br.action, s->start);
+        case projection::RunWalker::Kind::Step: {
+          const projection::Child& br = r.ch[m.pick];
+          p = br.c.prog;
+          s = br.c.s;
+          b = static_cast<belief::Belief<W>>(br.c.aux);  // the stepper put the action into the belief
+          if (!br.action) continue;
           if (br.action->op == ast::Op::Send) {
             nlohmann::ordered_json j;
             j["type"] = "send";
@@ -403,21 +382,27 @@ RunResult<W> run_env(semantics::Engine& e, belief::Updater<W>& u, belief::Belief
           ev.action = br.action;
           fill_watch(u, b, opt, ev);
           sink(ev);
+          continue;
         }
-        continue;
+        case projection::RunWalker::Kind::Jump:
+        case projection::RunWalker::Kind::CutHorizon:  // not given a horizon
+          wake = r.time;
+          break;
+        case projection::RunWalker::Kind::Blocked:
+          break;
       }
       // The controller waits: listen to the environment.
       // With --realtime, until the wake time or, if that is later (or never),
       // until the horizon: the wall clock passing T cuts the run at T.
       int timeout = -1;
       bool horizon_first = false;
-      if (opt.clock == Clock::Realtime && (tr.wake || opt.horizon)) {
-        Num due_t = tr.wake ? *tr.wake : *opt.horizon;
+      if (opt.clock == Clock::Realtime && (wake || opt.horizon)) {
+        Num due_t = wake ? *wake : *opt.horizon;
         if (opt.horizon && *opt.horizon < due_t) {
           due_t = *opt.horizon;
           horizon_first = true;
         }
-        if (!tr.wake) horizon_first = true;
+        if (!wake) horizon_first = true;
         auto due = wall0 + std::chrono::duration<double>((due_t - t0).to_double());
         auto left = std::chrono::duration_cast<std::chrono::milliseconds>(due - std::chrono::steady_clock::now()).count();
         timeout = static_cast<int>(std::clamp<int64_t>(left, 0, 2000000000));
@@ -433,9 +418,8 @@ RunResult<W> run_env(semantics::Engine& e, belief::Updater<W>& u, belief::Belief
         return res;
       }
       if (got == EnvProcess::Io::Timeout) {  // realtime: the wake time has come
-        Num t = *tr.wake;
-        s = semantics::with_start(s, t);
-        b = u.act(b, ast::compound(ast::names().tupdate, {ast::number(t)}), t);
+        s = r.at.s;  // the stepper's jump: the clock at the wake time, the belief with its tUpdate
+        b = static_cast<belief::Belief<W>>(r.at.aux);
         continue;
       }
       if (got == EnvProcess::Io::Eof || got == EnvProcess::Io::Closed) {
@@ -454,35 +438,36 @@ RunResult<W> run_env(semantics::Engine& e, belief::Updater<W>& u, belief::Belief
       if (got == EnvProcess::Io::TooLong)
         return fail("line " + std::to_string(lineno) + " from the environment is longer than " +
                     std::to_string(kMaxEnvLine) + " bytes (the maximum): " + support::quote_prefix(line) );
-      EnvMessage m = parse_env_message(line);
-      std::string why = m.why;
-      switch (m.kind) {
+      EnvMessage msg = parse_env_message(line);
+      std::string why = msg.why;
+      switch (msg.kind) {
         case EnvMessage::Kind::Blank:
           continue;
         case EnvMessage::Kind::Time:
-          if (m.t < s->start) {
-            why = "time goes backwards (" + m.t.to_string() + " < " + s->start.to_string() + ")";
+          if (msg.t < s->start) {
+            why = "time goes backwards (" + msg.t.to_string() + " < " + s->start.to_string() + ")";
             break;
           }
           if (opt.clock == Clock::Realtime) continue;  // --realtime: the wall clock rules
-          if (opt.horizon && *opt.horizon < m.t) {
+          if (opt.horizon && *opt.horizon < msg.t) {
             finish("cut");
             return res;
           }
-          s = semantics::with_start(s, m.t);
-          b = u.act(b, ast::compound(ast::names().tupdate, {ast::number(m.t)}), m.t);
+          s = semantics::with_start(s, msg.t);
+          b = u.act(b, ast::compound(ast::names().tupdate, {ast::number(msg.t)}), msg.t);
+          run.time_moved();
           continue;
         case EnvMessage::Kind::Reply: {
-          auto ob = u.observe(b, m.reply, s->start);
+          auto ob = u.observe(b, msg.reply, s->start);
           if (!ob)
-            return fail(ast::show(m.reply) + " has probability 0 under the model at t=" + s->start.to_string() +
+            return fail(ast::show(msg.reply) + " has probability 0 under the model at t=" + s->start.to_string() +
                         " (environment line " + std::to_string(lineno) + ": " + support::quote_prefix(line) + ")");
           b = *ob;
-          s = e.apply(m.reply, s);
+          s = e.apply(msg.reply, s);
           Event ev;
           ev.t = s->start;
           ev.source = "world";
-          ev.action = m.reply;
+          ev.action = msg.reply;
           fill_watch(u, b, opt, ev);
           sink(ev);
           continue;

@@ -26,15 +26,33 @@ T ClosedStepper<W>::decide(belief::Belief<W> b, State s, const semantics::Turn& 
   return t.options[solver().decision(id).best];
 }
 
+bool is_closed_program(T p) { return p->name == ast::names().closed_loop && p->arity == 2; }
+
+T closed_program(T world, T controller) {
+  return ast::compound(ast::names().closed_loop, {world, controller});
+}
+
+namespace {
+// The closed-loop form of a configuration's program: a caller's
+// withPol(World, Controller) becomes $closedLoop(World, Controller), and a
+// controller whose world has ended is $closedLoop(nil, Controller).
+T as_closed(T p) {
+  if (is_closed_program(p)) return p;
+  if (p->op == ast::Op::WithPol) return closed_program(p->arg(0), p->arg(1));
+  return closed_program(ast::names().t_nil, p);
+}
+// The program after a step: once the world has ended (the engine's withPol
+// rule drops it), the controller alone, wrapped again.
+T rewrap(T p) { return is_closed_program(p) ? p : closed_program(ast::names().t_nil, p); }
+}  // namespace
+
 template <class W>
 Resolution ClosedStepper<W>::resolve(const Config& c) {
   Resolution r;
   using Node = belief::BeliefNode<W>;
   const Node* b = static_cast<const Node*>(c.aux);
-  T prog = c.prog;
-  if (prog->op != ast::Op::WithPol) prog = ast::compound(ast::names().withpol, {ast::names().t_nil, prog});
-  T world = prog->arg(0), ctrl = prog->arg(1);
-  State s = c.s;
+  const State s = c.s;
+  T prog = as_closed(c.prog);
   belief::View<W> view(u_, b);
   const semantics::BeliefView* saved = e_.belief();
   struct Restore {
@@ -42,99 +60,79 @@ Resolution ClosedStepper<W>::resolve(const Config& c) {
     const semantics::BeliefView* v;
     ~Restore() { e.set_belief(v); }
   } restore{e_, saved};
-  auto pack = [&](T w, T k) { return ast::compound(ast::names().withpol, {w, k}); };
-  size_t silent = 0;
-  for (;;) {
-    if (++silent > 1000000) {
-      std::string what = "the program";
-      support::Loc l = describe_loop(ctrl, what);
-      throw RuntimeError{l, "no progress: " + what + " loops without executing an action"};
-    }
-    e_.set_belief(&view);
-    if (e_.final(ctrl, s)) {
-      r.kind = Resolution::Final;
-      r.at = Config{pack(world, ctrl), s, b, c.steps};
-      return r;
-    }
-    e_.set_belief(nullptr);
-    semantics::Turn tw = e_.turn(world, s);
-    if (tw.kind == TurnKind::Done) {
-      world = ast::names().t_nil;
-    } else if (tw.kind == TurnKind::Silent) {
-      world = tw.prog;
-      continue;
-    } else if (tw.kind == TurnKind::Choice) {
-      throw RuntimeError{ast::loc_of(tw.choice), "the choice point '" + ast::show(tw.choice).substr(0, 60) +
-                                                     "' is in a process model: only the controller's solve decides choices"};
-    } else if (tw.kind == TurnKind::Step) {
-      r.kind = Resolution::Step;
-      r.at = Config{pack(world, ctrl), s, b, c.steps};
-      r.n = tw.n;
-      for (int i = 0; i < tw.n; ++i) {
-        const auto& br = tw.br[i];
-        const Node* nb = b;
-        if (br.action && e_.is_reply(br.action)) {
-          auto ob = u_.observe(b, br.action, s->start);
-          if (!ob)
-            throw RuntimeError{{}, "the controller's model gives the world's " + ast::show(br.action) +
-                                       " probability 0 at t=" + s->start.to_string()};
-          nb = *ob;
-        }
-        r.ch[i] = Child{br.p, Config{pack(br.prog, ctrl), br.s, nb, c.steps}, br.action, false};
-      }
-      return r;
-    }
-    // The world waits: the controller's turn.
-    e_.set_belief(&view);
-    semantics::Turn tc = e_.turn(ctrl, s);
-    if (tc.kind == TurnKind::Silent && tc.printed) e_.prints_of(tc.printed, s, r.printed);  // may read bel
-    e_.set_belief(nullptr);
-    if (tc.kind == TurnKind::Silent) {
-      if (tc.entered) r.notes.push_back(kEntryNote | solver().value(b, s->start, tc.entered));
-      ctrl = tc.prog;
-      continue;
-    }
-    if (tc.kind == TurnKind::Choice) {
-      T next = decide(b, s, tc, r.notes);
-      if (solver().stopping()) {  // projecting a value: the run ends at its first choice point
-        r.kind = Resolution::Final;
-        r.at = Config{pack(world, ctrl), s, solver().stop_marker(), c.steps};
+  try {
+    for (;;) {
+      // The engine's own withPol rule: the world has priority; the
+      // controller's bel/btest (and its prints) read its belief.
+      e_.set_belief(&view);
+      semantics::Walk w = semantics::walk(e_, prog, s);
+      e_.set_belief(nullptr);
+      r.printed.insert(r.printed.end(), w.printed.begin(), w.printed.end());
+      for (T en : w.entered) r.notes.push_back(kEntryNote | solver().value(b, s->start, en));
+      const T at = rewrap(w.prog);
+      r.at = Config{at, s, b, c.steps};
+      if (w.error) {
+        r.kind = Resolution::Error;
+        r.error = std::move(w.error);
         return r;
       }
-      ctrl = next;
-      continue;
-    }
-    if (tc.kind == TurnKind::Done) {  // unreachable: Final(ctrl) was checked
-      r.kind = Resolution::Final;
-      r.at = Config{pack(world, ctrl), s, b, c.steps};
-      return r;
-    }
-    if (tc.kind == TurnKind::Step) {
-      r.kind = Resolution::Step;
-      r.at = Config{pack(world, ctrl), s, b, c.steps};
-      r.n = tc.n;
-      for (int i = 0; i < tc.n; ++i) {
-        const auto& br = tc.br[i];
-        const Node* nb = br.action ? u_.act(b, br.action, s->start) : b;
-        r.ch[i] = Child{br.p, Config{pack(world, br.prog), br.s, nb, c.steps}, br.action, true};
+      const semantics::Turn& t = w.turn;
+      // Who moved: the controller, unless the world (the first component of
+      // $closedLoop) did.
+      const bool by_controller = !is_closed_program(w.prog) || t.second;
+      switch (t.kind) {
+        case TurnKind::Done:
+        case TurnKind::Silent:  // not returned by walk
+          r.kind = Resolution::Final;
+          return r;
+        case TurnKind::Choice: {
+          if (!by_controller)
+            throw RuntimeError{ast::loc_of(t.choice), "the choice point '" + ast::show(t.choice).substr(0, 60) +
+                                                          "' is in a process model: only the controller's solve decides choices"};
+          T next = decide(b, s, t, r.notes);
+          if (solver().stopping()) {  // projecting a value: the run ends at its first choice point
+            r.kind = Resolution::Final;
+            r.at.aux = solver().stop_marker();
+            return r;
+          }
+          prog = next;
+          continue;
+        }
+        case TurnKind::Step:
+          r.kind = Resolution::Step;
+          r.n = t.n;
+          for (int i = 0; i < t.n; ++i) {
+            const auto& br = t.br[i];
+            const Node* nb = b;
+            if (by_controller) {  // the controller's own actions go into its belief
+              if (br.action) nb = u_.act(b, br.action, s->start);
+            } else if (br.action && e_.is_reply(br.action)) {  // the world's replies are observed; its other actions stay hidden
+              auto ob = u_.observe(b, br.action, s->start);
+              if (!ob)
+                throw RuntimeError{{}, "the controller's model gives the world's " + ast::show(br.action) +
+                                           " probability 0 at t=" + s->start.to_string()};
+              nb = *ob;
+            }
+            r.ch[i] = Child{br.p, Config{rewrap(br.prog), br.s, nb, c.steps}, br.action, by_controller};
+          }
+          return r;
+        case TurnKind::Wait:  // both wait: the clock jumps, and the belief gets tUpdate
+          if (!t.wake) {
+            r.kind = Resolution::Blocked;
+            return r;
+          }
+          r.kind = Resolution::Jump;
+          r.time = *t.wake;
+          r.at.s = semantics::with_start(s, *t.wake);
+          r.at.aux = u_.act(b, ast::compound(ast::names().tupdate, {ast::number(*t.wake)}), *t.wake);
+          return r;
       }
-      return r;
     }
-    // Both wait.
-    std::optional<Num> wake;
-    if (tw.kind == TurnKind::Wait) wake = tw.wake;
-    if (tc.wake && (!wake || *tc.wake < *wake)) wake = tc.wake;
-    r.at = Config{pack(world, ctrl), s, b, c.steps};
-    if (!wake) {
-      r.kind = Resolution::Blocked;
-      return r;
-    }
-    r.kind = Resolution::Jump;
-    r.time = *wake;
-    r.at.s = semantics::with_start(s, *wake);
-    r.at.aux = u_.act(b, ast::compound(ast::names().tupdate, {ast::number(*wake)}), *wake);
-    return r;
+  } catch (RuntimeError& err) {
+    r.kind = Resolution::Error;
+    r.error = std::move(err);
   }
+  return r;
 }
 
 namespace {
@@ -154,7 +152,10 @@ void add_policy(ClosedStepper<W>& st, const Outcome<W>& o, Sums<W>& p) {
 template <class W>
 std::vector<Start> closed_loop_starts(belief::Updater<W>& u, const std::vector<std::pair<Num, State>>& init, T prog) {
   auto b0 = u.initial(init);
-  if (prog->op != ast::Op::WithPol) prog = ast::compound(ast::names().withpol, {ast::atom(ast::names().kernel), prog});
+  // project_one runs withPol(kernelProc, Main) when there are processes.
+  T kernel = ast::atom(ast::names().kernel);
+  prog = prog->op == ast::Op::WithPol && prog->arg(0) == kernel ? closed_program(kernel, prog->arg(1))
+                                                                  : closed_program(kernel, prog);
   std::vector<Start> starts;
   for (auto& [w, s] : init) starts.push_back(Start{w, Config{prog, s, b0, 0}});
   return starts;
@@ -183,7 +184,8 @@ Report project_from_belief(semantics::Engine& e, belief::Updater<W>& u, belief::
                            const Limits& lim, const std::vector<QuerySpec>& qs, bool exact) {
   std::vector<Start> starts;
   for (auto& en : b->entries)
-    starts.push_back(Start{support::num_of_weight(en.w), Config{ast::compound(ast::names().withpol, {en.ll, prog}), en.s, closed ? b : nullptr, 0}});
+    starts.push_back(Start{support::num_of_weight(en.w), Config{closed ? closed_program(en.ll, prog) : ast::compound(ast::names().withpol, {en.ll, prog}), en.s,
+                                                                 closed ? b : nullptr, 0}});
   std::vector<std::unique_ptr<belief::View<W>>> views;
   auto bel = [&](const void* aux) -> const semantics::BeliefView* {
     if (!aux) return nullptr;

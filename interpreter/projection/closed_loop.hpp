@@ -15,12 +15,19 @@
 
 namespace pg::projection {
 
+// The program of a closed-loop configuration: $closedLoop(World, Controller),
+// a withPol under a name of its own (the engine's withPol rule turns it), so
+// that a controller that is itself a withPol is never taken for the pair.
+T closed_program(T world, T controller);
+bool is_closed_program(T p);
+
 template <class W>
 class ClosedStepper : public Stepper {
  public:
   ClosedStepper(semantics::Engine& e, belief::Updater<W>& u, const SolveOptions& so = solve_options(Limits{}))
       : e_(e), u_(u), so_(so) {}
-  // c.prog is withPol(World, Controller); c.aux the controller's belief.
+  // c.prog is $closedLoop(World, Controller) (a withPol(World, Controller)
+  // from a caller is taken as the pair); c.aux the controller's belief.
   // The controller's choice points are decided by solver() (notes in the resolution).
   Resolution resolve(const Config& c) override;
   semantics::Engine& engine() override { return e_; }

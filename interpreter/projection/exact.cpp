@@ -135,6 +135,7 @@ struct Node {
   uint8_t n = 0;             // Step: children
   uint8_t colour = 0;        // 0 new, 1 on stack, 2 done
   bool cut = false;          // --max-steps reached before a step
+  uint32_t depth = 0;        // STEPs from a root of the time point (no progress past kMaxInstantSteps)
 };
 struct End {
   Config at;
@@ -243,11 +244,15 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
             n.colour = 1;
             const Config key = index.at_index(static_cast<size_t>(i)).first;
             Resolution res = st.resolve(key);
+            if (res.kind == Resolution::Error) throw std::move(*res.error);
             for (uint32_t note : res.notes) noted.push_back({i, note});
             uint32_t steps = key.steps;
             bool cut = res.kind == Resolution::Step && track_steps && steps >= *lim.max_steps;
             nodes[static_cast<size_t>(i)].cut = cut;
             if (res.kind == Resolution::Step && !cut) {
+              const uint32_t depth = nodes[static_cast<size_t>(i)].depth + 1;
+              if (!track_steps && depth > semantics::kMaxInstantSteps)
+                throw semantics::no_progress(st.engine(), semantics::NoProgress::TooManySteps, res.at.prog, now);
               for (int k = 0; k < res.n; ++k) {
                 Config c = res.ch[k].c;
                 c.steps = track_steps ? steps + 1 : 0;
@@ -255,15 +260,13 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
                 nodes[static_cast<size_t>(i)].child_idx[k] = j;
                 ++out.stats.transitions;
                 auto& cn = nodes[static_cast<size_t>(j)];
-                if (cn.colour == 1) {
-                  std::string what = "the program";
-                  const Config& ck = index.at_index(static_cast<size_t>(j)).first;
-                  support::Loc l = describe_loop(ck.prog, what);
-                  throw RuntimeError{l, "no progress: " + what + " returns to the same configuration at time " +
-                                            ck.s->start.to_string() +
-                                            " without time passing (an infinite loop; give --max-steps N to cut such runs)"};
+                if (cn.colour == 1)  // on the stack: the configuration recurs at this time point
+                  throw semantics::no_progress(st.engine(), semantics::NoProgress::Recurs,
+                                               index.at_index(static_cast<size_t>(j)).first.prog, now);
+                if (cn.colour == 0) {
+                  cn.depth = depth;
+                  stack.push_back(j);
                 }
-                if (cn.colour == 0) stack.push_back(j);
               }
             }
             auto& nd = nodes[static_cast<size_t>(i)];
@@ -342,6 +345,8 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
               support::add_product(cn.w, n.w, weight_from<W>(n.p[k]));
             }
             break;
+          case Resolution::Error:  // thrown when resolved
+            break;
         }
       }
       for (auto& [i, note] : noted)
@@ -381,10 +386,11 @@ Outcome<W> project_naive(Stepper& st, const std::vector<Start>& starts, const Li
     Config c;
     W w;
     uint64_t steps;
-    uint64_t same_time;
+    semantics::InstantGuard guard;  // this run's configurations at its time point
   };
   std::vector<Item> stack;
-  for (size_t i = starts.size(); i-- > 0;) stack.push_back(Item{starts[i].c, weight_from<W>(starts[i].w), 0, 0});
+  const semantics::InstantGuard guard0(lim.max_steps.has_value());
+  for (size_t i = starts.size(); i-- > 0;) stack.push_back(Item{starts[i].c, weight_from<W>(starts[i].w), 0, guard0});
   try {
     while (!stack.empty()) {
       Item it = std::move(stack.back());
@@ -395,8 +401,11 @@ Outcome<W> project_naive(Stepper& st, const std::vector<Start>& starts, const Li
         throw RuntimeError{{}, "more than " + std::to_string(*lim.max_configs) +
                                    " configurations are live (--max-configs); projection stopped"};
       Resolution r = st.resolve(it.c);
+      if (r.kind == Resolution::Error) throw std::move(*r.error);
       for (uint32_t note : r.notes) add_note(out.notes, nidx, note, it.w);
       switch (r.kind) {
+        case Resolution::Error:  // thrown above
+          break;
         case Resolution::Final:
           out.final += it.w;
           add_end(out.finals, fidx, r.at, it.w);
@@ -412,7 +421,7 @@ Outcome<W> project_naive(Stepper& st, const std::vector<Start>& starts, const Li
             out.cut += it.w;
             if (lim.explain) out.cut_ends.push_back(EndConfig<W>{r.at, it.w, true, it.c.s->start});
           } else {
-            stack.push_back(Item{r.at, it.w, it.steps, 0});
+            stack.push_back(Item{r.at, it.w, it.steps, guard0});
           }
           break;
         case Resolution::Step:
@@ -421,14 +430,11 @@ Outcome<W> project_naive(Stepper& st, const std::vector<Start>& starts, const Li
             if (lim.explain) out.cut_ends.push_back(EndConfig<W>{r.at, it.w, false, r.at.s->start});
             break;
           }
-          if (!lim.max_steps && it.same_time > 10000000) {
-            std::string what = "the program";
-            support::Loc l = describe_loop(r.at.prog, what);
-            throw RuntimeError{l, "no progress: " + what + " takes more than 10000000 steps without time passing"};
-          }
           for (int k = r.n; k-- > 0;) {
             ++out.stats.transitions;
-            stack.push_back(Item{r.ch[k].c, it.w * weight_from<W>(r.ch[k].p), it.steps + 1, it.same_time + 1});
+            Item child{r.ch[k].c, it.w * weight_from<W>(r.ch[k].p), it.steps + 1, it.guard};
+            if (auto err = child.guard.step(st.engine(), child.c.prog, child.c.s, child.c.aux, r.at.s->start)) throw std::move(*err);
+            stack.push_back(std::move(child));
           }
           break;
       }
@@ -464,6 +470,7 @@ std::vector<Trace> most_probable_runs(Stepper& st, const std::vector<Start>& sta
     uint64_t steps;
     uint64_t seq;
     uint64_t depth = 0;  // moves along the run so far
+    semantics::InstantGuard guard{false};  // the run's configurations at its time point
   };
   // Most probable first; among runs of equal probability the one furthest
   // along, so that ties (a fair coin: every run has probability 2^-N) are
@@ -479,7 +486,7 @@ std::vector<Trace> most_probable_runs(Stepper& st, const std::vector<Start>& sta
   for (auto& s : starts) total += weight_from<Rational>(s.w);
   for (size_t i = 0; i < starts.size(); ++i) {
     Rational q = weight_from<Rational>(starts[i].w) / total;
-    pq.push(Item{static_cast<double>(q), q, starts[i].c, nullptr, i, 0, seq++});
+    pq.push(Item{static_cast<double>(q), q, starts[i].c, nullptr, i, 0, seq++, 0, semantics::InstantGuard{lim.max_steps.has_value()}});
   }
   std::vector<Trace> out;
   auto finish = [&](const Item& it, const char* status, State end) {
@@ -501,6 +508,8 @@ std::vector<Trace> most_probable_runs(Stepper& st, const std::vector<Start>& sta
       pq.pop();
       Resolution r = st.resolve(it.c);
       switch (r.kind) {
+        case Resolution::Error:
+          throw std::move(*r.error);
         case Resolution::Final:
           finish(it, "final", r.at.s);
           break;
@@ -514,7 +523,9 @@ std::vector<Trace> most_probable_runs(Stepper& st, const std::vector<Start>& sta
           }
           T tu = ast::compound(ast::names().tupdate, {ast::number(r.time)});
           auto p = std::make_shared<const Path>(Path{it.path, TraceStep{r.time, tu}});
-          pq.push(Item{it.p, it.q, r.at, p, it.start, it.steps, seq++, it.depth + 1});
+          Item next{it.p, it.q, r.at, p, it.start, it.steps, seq++, it.depth + 1, it.guard};
+          next.guard.new_instant();
+          pq.push(std::move(next));
           break;
         }
         case Resolution::Step:
@@ -527,7 +538,9 @@ std::vector<Trace> most_probable_runs(Stepper& st, const std::vector<Start>& sta
             if (r.ch[j].action)
               path = std::make_shared<const Path>(Path{it.path, TraceStep{r.at.s->start, r.ch[j].action}});
             Rational q = it.q * weight_from<Rational>(r.ch[j].p);
-            pq.push(Item{static_cast<double>(q), q, r.ch[j].c, path, it.start, it.steps + 1, seq++, it.depth + 1});
+            Item next{static_cast<double>(q), q, r.ch[j].c, path, it.start, it.steps + 1, seq++, it.depth + 1, it.guard};
+            if (auto err = next.guard.step(st.engine(), next.c.prog, next.c.s, next.c.aux, r.at.s->start)) throw std::move(*err);
+            pq.push(std::move(next));
           }
           break;
       }

@@ -1,4 +1,5 @@
 // --traces K with --samples N: the first K sampled runs (sampling.hpp).
+#include "projection/run_walker.hpp"
 #include "projection/sampling.hpp"
 
 namespace pg::projection {
@@ -26,41 +27,35 @@ std::vector<Trace> sampled_runs(Stepper& st, const std::vector<Start>& starts, c
       t.start_index = si;
       Rational q = weight_from<Rational>(starts[si].w) / qtotal;
       Config c = starts[si].c;
-      uint64_t steps = 0, same_time = 0;
-      for (;;) {
-        Resolution res = st.resolve(c);
-        if (res.kind == Resolution::Final || res.kind == Resolution::Blocked) {
-          t.status = res.kind == Resolution::Final ? "final" : "blocked";
-          t.end = res.at.s;
-          break;
-        }
-        if (res.kind == Resolution::Jump) {
-          if (lim.horizon && *lim.horizon < res.time) {
+      RunWalker run(st, lim.horizon, lim.max_steps);
+      for (bool going = true; going;) {
+        RunWalker::Move m = run.next(c, [&] { return uniform01(g); });
+        const Resolution& res = m.res;
+        switch (m.kind) {
+          case RunWalker::Kind::Error:
+            throw *res.error;
+          case RunWalker::Kind::Final:
+          case RunWalker::Kind::Blocked:
+            t.status = m.kind == RunWalker::Kind::Final ? "final" : "blocked";
+            t.end = res.at.s;
+            going = false;
+            break;
+          case RunWalker::Kind::CutHorizon:
+          case RunWalker::Kind::CutSteps:
             t.status = "cut";
             t.end = res.at.s;
+            going = false;
             break;
-          }
-          t.steps.push_back(TraceStep{res.time, ast::compound(ast::names().tupdate, {ast::number(res.time)})});
-          c = res.at;
-          same_time = 0;
-          continue;
+          case RunWalker::Kind::Jump:
+            t.steps.push_back(TraceStep{res.time, ast::compound(ast::names().tupdate, {ast::number(res.time)})});
+            c = res.at;
+            break;
+          case RunWalker::Kind::Step:
+            q *= weight_from<Rational>(res.ch[m.pick].p);
+            if (res.ch[m.pick].action) t.steps.push_back(TraceStep{res.at.s->start, res.ch[m.pick].action});
+            c = res.ch[m.pick].c;
+            break;
         }
-        if (lim.max_steps && steps >= *lim.max_steps) {
-          t.status = "cut";
-          t.end = res.at.s;
-          break;
-        }
-        if (++same_time > 10000000) {
-          std::string what = "the program";
-          support::Loc l = describe_loop(res.at.prog, what);
-          throw RuntimeError{l, "no progress: " + what + " takes more than 10000000 steps without time passing"};
-        }
-        ++steps;
-        int pick = res.n - 1;
-        if (res.n == 2) pick = uniform01(g) < res.ch[0].p.to_double() ? 0 : 1;
-        q *= weight_from<Rational>(res.ch[pick].p);
-        if (res.ch[pick].action) t.steps.push_back(TraceStep{res.at.s->start, res.ch[pick].action});
-        c = res.ch[pick].c;
       }
       t.p = static_cast<double>(q);
       t.exact = support::exact_text(q);

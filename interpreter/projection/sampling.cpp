@@ -1,5 +1,7 @@
 #include "projection/sampling.hpp"
 
+#include "projection/run_walker.hpp"
+
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -119,73 +121,73 @@ void worker(const domain::Domain& d, const std::vector<std::pair<Num, State>>& i
         while (k + 1 < starts.size() && r >= starts[k].w.to_double()) r -= starts[k++].w.to_double();
         c = starts[k].c;
       }
-      uint64_t steps = 0, same_time = 0;
-      for (;;) {
+      RunWalker run(*st, std::nullopt, lim.max_steps);
+      for (bool going = true; going;) {
         collect_if_due(&c);
-        Resolution res = st->resolve(c);
+        RunWalker::Move m = run.next(c, [&] { return uniform(g); });
+        const Resolution& res = m.res;
         ++acc.stats.configurations;
-        if (res.kind == Resolution::Final) {
-          ++acc.final;
-          belief::View<double> view(u, static_cast<belief::Belief<double>>(res.at.aux));
-          e.set_belief(res.at.aux ? &view : nullptr);
-          for (size_t q = 0; q < qs.size(); ++q) {
-            const QueryForm& f = forms[q];
-            if (f.cond && !e.holds(f.cond, res.at.s)) continue;
-            ++acc.count[q];
-            switch (f.kind) {
-              case QueryKind::Probability:
-                if (e.holds(f.expr, res.at.s)) ++acc.hits[q];
-                break;
-              case QueryKind::Distribution:
-                ++acc.dist[q][dist_value(e, f, res.at.s)];
-                break;
-              case QueryKind::Expectation: {
-                double v = e.number_value(f.expr, res.at.s).to_double();
-                acc.sum[q] += v;
-                acc.sum2[q] += v * v;
-                break;
-              }
-            }
-          }
-          e.set_belief(nullptr);
-          break;
-        }
-        if (res.kind == Resolution::Blocked) {
-          ++acc.blocked;
-          if (lim.explain) {
+        switch (m.kind) {
+          case RunWalker::Kind::Error:
+            throw *res.error;
+          case RunWalker::Kind::Final: {
+            ++acc.final;
             belief::View<double> view(u, static_cast<belief::Belief<double>>(res.at.aux));
             e.set_belief(res.at.aux ? &view : nullptr);
-            explain_blocked(e, res.at, 1.0, acc.explain);
+            for (size_t q = 0; q < qs.size(); ++q) {
+              const QueryForm& f = forms[q];
+              if (f.cond && !e.holds(f.cond, res.at.s)) continue;
+              ++acc.count[q];
+              switch (f.kind) {
+                case QueryKind::Probability:
+                  if (e.holds(f.expr, res.at.s)) ++acc.hits[q];
+                  break;
+                case QueryKind::Distribution:
+                  ++acc.dist[q][dist_value(e, f, res.at.s)];
+                  break;
+                case QueryKind::Expectation: {
+                  double v = e.number_value(f.expr, res.at.s).to_double();
+                  acc.sum[q] += v;
+                  acc.sum2[q] += v * v;
+                  break;
+                }
+              }
+            }
             e.set_belief(nullptr);
-          }
-          break;
-        }
-        if (res.kind == Resolution::Jump) {
-          ++acc.stats.transitions;
-          if (lim.horizon && *lim.horizon < res.time) {
-            ++acc.cut;
-            if (lim.explain) explain_cut(e, res.at, true, c.s->start, 1.0, acc.explain);
+            going = false;
             break;
           }
-          c = res.at;
-          same_time = 0;
-          continue;
+          case RunWalker::Kind::Blocked:
+            ++acc.blocked;
+            if (lim.explain) {
+              belief::View<double> view(u, static_cast<belief::Belief<double>>(res.at.aux));
+              e.set_belief(res.at.aux ? &view : nullptr);
+              explain_blocked(e, res.at, 1.0, acc.explain);
+              e.set_belief(nullptr);
+            }
+            going = false;
+            break;
+          case RunWalker::Kind::CutHorizon:  // not given a horizon: the Jump case decides
+          case RunWalker::Kind::Jump:
+            ++acc.stats.transitions;
+            if (lim.horizon && *lim.horizon < res.time) {
+              ++acc.cut;
+              if (lim.explain) explain_cut(e, res.at, true, c.s->start, 1.0, acc.explain);
+              going = false;
+              break;
+            }
+            c = res.at;
+            break;
+          case RunWalker::Kind::CutSteps:
+            ++acc.cut;
+            if (lim.explain) explain_cut(e, res.at, false, res.at.s->start, 1.0, acc.explain);
+            going = false;
+            break;
+          case RunWalker::Kind::Step:
+            ++acc.stats.transitions;
+            c = res.ch[m.pick].c;
+            break;
         }
-        if (lim.max_steps && steps >= *lim.max_steps) {
-          ++acc.cut;
-          if (lim.explain) explain_cut(e, res.at, false, res.at.s->start, 1.0, acc.explain);
-          break;
-        }
-        if (++same_time > 10000000) {
-          std::string what = "the program";
-          support::Loc l = describe_loop(res.at.prog, what);
-          throw RuntimeError{l, "no progress: " + what + " takes more than 10000000 steps without time passing"};
-        }
-        ++steps;
-        ++acc.stats.transitions;
-        int pick = res.n - 1;
-        if (res.n == 2) pick = uniform(g) < res.ch[0].p.to_double() ? 0 : 1;
-        c = res.ch[pick].c;
       }
       ++done;
     }

@@ -4,6 +4,7 @@
 #include <cstdlib>
 
 #include "ast/printer.hpp"
+#include "projection/closed_loop.hpp"
 
 namespace pg::projection {
 
@@ -93,7 +94,7 @@ uint32_t Solver<W>::value(Belief b, const Num& now, T prog) {
   // process models, the controller keeping its own belief (closed loop).
   std::vector<Start> starts;
   for (auto& en : b->entries)
-    starts.push_back(Start{support::to_num(en.w), Config{ast::compound(ast::names().withpol, {en.ll, prog}), en.s, b, 0}});
+    starts.push_back(Start{support::to_num(en.w), Config{closed_program(en.ll, prog), en.s, b, 0}});
   Limits lim;
   lim.max_configs = opt_.max_configs;
   lim.collect_min = 0;

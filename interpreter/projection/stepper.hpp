@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "semantics/engine.hpp"
+#include "semantics/walk.hpp"
 
 namespace pg::projection {
 
@@ -45,20 +46,25 @@ struct Child {
 
 // What a configuration does next, after its silent steps.
 struct Resolution {
-  enum Kind { Final, Blocked, Jump, Step } kind = Final;
+  enum Kind { Final, Blocked, Jump, Step, Error } kind = Final;
   Config at;        // the configuration after silent steps (Jump: already at the new time)
   Num time;         // Jump: the new time
   Child ch[2];
   int n = 0;        // Step: children
   std::vector<T> printed;  // print(T) terms passed during the silent steps
   std::vector<uint32_t> notes;  // solve: decisions taken and solves begun during them (projection/solve.hpp)
+  std::optional<semantics::RuntimeError> error;  // Error: a mistake in the program (at: where the run was)
 };
+
+// The resolution of a walk from configuration c (into r, which may hold
+// notes already): Final, Blocked, Jump to the wake time, Step, or Error.
+Resolution& from_walk(semantics::Walk&& w, const Config& c, Resolution& r);
 
 class Stepper {
  public:
   virtual ~Stepper() = default;
-  // Resolves silent steps of c and reports its next move. Throws
-  // semantics::RuntimeError for mistakes in the program.
+  // Resolves silent steps of c (semantics::walk) and reports its next move;
+  // a mistake in the program is an Error resolution.
   virtual Resolution resolve(const Config& c) = 0;
   virtual semantics::Engine& engine() = 0;
   // Whether the driver may collect unused terms and states between time
@@ -106,7 +112,5 @@ struct Limits {
   std::function<void(uint64_t nodes, uint64_t hits, double seconds)> on_solve_progress;
 };
 
-// Finds a source location inside a program to name in a "no progress" error.
-support::Loc describe_loop(T prog, std::string& what);
 
 }  // namespace pg::projection

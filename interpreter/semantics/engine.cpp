@@ -840,6 +840,7 @@ void Engine::turn_rec(T p, State s, int depth, bool not_final, Turn& r) {
         r.kind = TurnKind::Done;
       else
         turn_rec(a, s, depth + 1, p->op == Op::Conc, r);  // conc: Final(A) was just found false
+      r.second = false;
       switch (r.kind) {
         case TurnKind::Done:
           r.kind = TurnKind::Silent;
@@ -861,6 +862,7 @@ void Engine::turn_rec(T p, State s, int depth, bool not_final, Turn& r) {
       r = Turn{};
       // Final(withPol(A,B)) = Final(B) was found false above.
       turn_rec(b, s, depth + 1, p->op == Op::WithPol, r);
+      r.second = true;
       switch (r.kind) {
         case TurnKind::Done:
           // withPol: unreachable (Final(withPol) = Final(B)); conc: B has ended.

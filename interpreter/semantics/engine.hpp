@@ -51,6 +51,9 @@ struct Turn {
   std::optional<Num> wake;   // Wait: least wake time; nullopt = never
   T printed = nullptr;       // Silent: a finished head that was dropped and has print(T)s in it (see prints_of)
   T entered = nullptr;       // Silent: a solve began; its running form '$solving'(P, HorizonEnd, U)
+  // Step, Choice: the outermost withPol/conc's second component moved (its
+  // first one waited); the closed loop tells the controller from the world by it.
+  bool second = false;
   // Choice (a choice point of LANGUAGE.md §8, decided by the driver): for each
   // option the whole program with the option in place of the choice point,
   // and its label (ndet: the option; pickBest: the element); the choice
