@@ -49,7 +49,7 @@ T rec(T t, std::span<const Binding> b) {
     T body = inner.size() == b.size() ? rec(t->arg(1), b) : rec(t->arg(1), inner);
     if (new_a == a && body == t->arg(1)) return t;
     T args[2] = {new_a, body};
-    return compound(t->name, args);
+    return compound_at(t->name, args, t->occ);  // a substituted statement stays its occurrence
   }
   ArgBuf outbuf(t->arity);
   T* out = outbuf.data();
@@ -71,7 +71,7 @@ T rec(T t, std::span<const Binding> b) {
     }
   }
   if (t->arity == 1 && t->op == Op::Minus && out[0]->is_num()) return number(-out[0]->num);
-  return compound(t->name, std::span<const T>(out, t->arity));
+  return compound_at(t->name, std::span<const T>(out, t->arity), t->occ);
 }
 
 }  // namespace

@@ -50,18 +50,20 @@ struct Key {
   Sym name;
   const Num* num;
   std::span<const T> args;
+  uint32_t occ;
   size_t hash;
 };
 
-size_t key_hash(Kind k, Sym name, const Num* num, std::span<const T> args) {
+size_t key_hash(Kind k, Sym name, const Num* num, std::span<const T> args, uint32_t occ) {
   size_t h = mix(static_cast<size_t>(k) * 31 + 7, name);
   if (num) h = mix(h, num->hash());
   for (T a : args) h = mix(h, a->id);
+  if (occ) h = mix(h, occ);
   return support::fmix64(h);
 }
 
 bool node_matches(const Node* n, const Key& k) {
-  if (n->kind != k.kind || n->name != k.name || n->arity != k.args.size()) return false;
+  if (n->kind != k.kind || n->name != k.name || n->arity != k.args.size() || n->occ != k.occ) return false;
   if (k.num && !n->num.identical(*k.num)) return false;
   for (size_t i = 0; i < k.args.size(); ++i)
     if (n->args_[i] != k.args[i]) return false;
@@ -96,7 +98,7 @@ struct Store {
   static constexpr size_t kFreeArity = 8;
   std::vector<T*> free_args[kFreeArity + 1];
 
-  Node* alloc(Kind kind, Sym name, const Num* num, std::span<const T> a, size_t hash, uint64_t id) {
+  Node* alloc(Kind kind, Sym name, const Num* num, std::span<const T> a, uint32_t occ, size_t hash, uint64_t id) {
     Node* slot;
     if (!free_nodes.empty()) {
       slot = free_nodes.back();
@@ -109,6 +111,7 @@ struct Store {
     Node& n = *slot;
     n.kind = kind;
     n.name = name;
+    n.occ = occ;
     if (num) n.num = *num;
     n.arity = static_cast<uint32_t>(a.size());
     n.hash = hash;
@@ -188,16 +191,16 @@ thread_local Private* tl_private = nullptr;
 
 Op classify(Kind kind, Sym name, size_t arity);
 
-T intern(Kind kind, Sym name, const Num* num, std::span<const T> args) {
+T intern(Kind kind, Sym name, const Num* num, std::span<const T> args, uint32_t occ = 0) {
   Table& tb = table();
-  Key k{kind, name, num, args, key_hash(kind, name, num, args)};
+  Key k{kind, name, num, args, occ, key_hash(kind, name, num, args, occ)};
   auto match = [&](const Node* n) { return node_matches(n, k); };
   Shard& sh = tb.shards[k.hash >> 58];
   if (Private* pv = tl_private) {
     // The shared table is frozen while private generations exist: no lock.
     if (const Node* found = sh.store.set.find(k.hash, match)) return found;
     if (const Node* found = pv->store.set.find(k.hash, match)) return found;
-    Node* n = pv->store.alloc(kind, name, num, args, k.hash, ++pv->next_id);
+    Node* n = pv->store.alloc(kind, name, num, args, occ, k.hash, ++pv->next_id);
     n->op = classify(kind, name, args.size());
     if (pv->gen.track(n->id)) pv->store.young.push_back(n);
     pv->store.set.insert(n->hash, n);
@@ -219,7 +222,7 @@ T intern(Kind kind, Sym name, const Num* num, std::span<const T> args) {
     std::fprintf(stderr, "pgolog: internal error: a term was created outside the workers' private generations\n");
     std::abort();
   }
-  Node* n = sh.store.alloc(kind, name, num, args, k.hash, tb.next_id.fetch_add(1, std::memory_order_relaxed) + 1);
+  Node* n = sh.store.alloc(kind, name, num, args, occ, k.hash, tb.next_id.fetch_add(1, std::memory_order_relaxed) + 1);
   n->op = classify(kind, name, args.size());
   if (tb.gen.track(n->id)) sh.store.young.push_back(n);
   sh.store.set.insert(n->hash, n);
@@ -392,6 +395,10 @@ Op classify(Kind kind, Sym name, size_t arity) {
 }  // namespace
 
 T atom(Sym s) { return intern(Kind::Atom, s, nullptr, {}); }
+T compound_at(Sym f, std::span<const T> args, uint32_t occ) {
+  if (occ == 0) return compound(f, args);
+  return intern(Kind::Compound, f, nullptr, args, occ);
+}
 T atom(std::string_view s) { return atom(sym(s)); }
 T var(Sym s) { return intern(Kind::Var, s, nullptr, {}); }
 T number(const Num& n) { return intern(Kind::Number, 0, &n, {}); }

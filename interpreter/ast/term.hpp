@@ -68,6 +68,7 @@ struct Node {
   uint32_t arity;     // number of args (0 for non-compounds)
   uint32_t depth;     // 1 for leaves
   Sym name;           // atom / functor / variable name, string contents
+  uint32_t occ = 0;   // a program statement's source occurrence (ast/occurrence.hpp); 0 for others
   uint64_t id;        // creation order (64 bits: never wraps); a stable total order on live terms
   Num num;            // for numbers
   size_t hash;
@@ -104,6 +105,9 @@ T var(Sym s);
 T number(const Num& n);
 T string(std::string_view s);
 T compound(Sym f, std::span<const T> args);
+// The compound f(args) of source occurrence `occ` (a statement: equal
+// statements at two places in the source are two terms; 0: an ordinary term).
+T compound_at(Sym f, std::span<const T> args, uint32_t occ);
 T compound(std::string_view f, std::initializer_list<T> args);
 T compound(Sym f, std::initializer_list<T> args);
 // A proper list [a, b, c] as cons cells '.'(a, '.'(b, ...)) ending in nil.

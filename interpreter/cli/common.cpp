@@ -63,7 +63,7 @@ bool parse_cli_term(const std::string& what, const std::string& text, const doma
     check::check_query(d, t, diags);
   else
     check::check_expression(d, t, diags);
-  out = domain::lower(t, diags);
+  out = domain::lower_located(t, diags);
   return diags.error_count() == before;
 }
 

@@ -5,6 +5,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "ast/occurrence.hpp"
 #include "ast/printer.hpp"
 #include "ast/subst.hpp"
 #include "grammar/parser.hpp"
@@ -106,7 +107,20 @@ Num lower_number(const SynTerm& s, support::Diagnostics& diags) {
   return Num(0);
 }
 
-T lower_rec(const SynTerm& s, support::Diagnostics& diags) {
+// Lowers s; `read` collects (term, location) of everything read since the
+// enclosing statement, which becomes that statement's record of where its
+// subterms are (ast/occurrence.hpp).
+bool is_arith(ast::Op op) {
+  switch (op) {
+    case ast::Op::Add: case ast::Op::Sub: case ast::Op::Mul: case ast::Op::Div: case ast::Op::Minus:
+      return true;
+    default:
+      return false;
+  }
+}
+
+template <bool Located>
+T lower_term(const SynTerm& s, support::Diagnostics& diags, std::vector<std::pair<T, support::Loc>>& read) {
   T r = nullptr;
   switch (s.kind) {
     case SynKind::Atom:
@@ -129,20 +143,36 @@ T lower_rec(const SynTerm& s, support::Diagnostics& diags) {
       }
       std::vector<T> args;
       args.reserve(s.args.size());
-      for (auto& a : s.args) args.push_back(lower_rec(a, diags));
+      std::vector<std::pair<T, support::Loc>> inner;
+      for (auto& a : s.args) args.push_back(lower_term<Located>(a, diags, inner));
       r = ast::compound(ast::sym(s.name), args);
+      if (Located && ast::is_statement_op(r->op)) {
+        uint32_t occ = ast::new_occurrence(s.loc);
+        r = ast::with_occurrence(r, occ);
+        for (auto& [t, l] : inner) ast::note_subterm(occ, t, l);
+      } else {
+        read.insert(read.end(), inner.begin(), inner.end());
+      }
       break;
     }
     case SynKind::List: {
       std::vector<T> elems;
       elems.reserve(s.args.size());
-      for (auto& a : s.args) elems.push_back(lower_rec(a, diags));
+      for (auto& a : s.args) elems.push_back(lower_term<Located>(a, diags, read));
       r = ast::list(elems);
       break;
     }
   }
   ast::set_loc(r, s.loc);
+  if (Located) read.emplace_back(r, s.loc);
   return r;
+}
+
+T lower_rec(const SynTerm& s, support::Diagnostics& diags, std::vector<std::pair<T, support::Loc>>& read) {
+  return lower_term<true>(s, diags, read);
+}
+T lower_plain(const SynTerm& s, support::Diagnostics& diags, std::vector<std::pair<T, support::Loc>>& read) {
+  return lower_term<false>(s, diags, read);
 }
 
 FluentType type_of(const Domain& d, T ty, std::vector<T>& values, bool& ok) {
@@ -185,7 +215,8 @@ struct Loader {
   }
 
   void clause(const SynTerm& s) {
-    T t = lower_rec(s, diags);
+    std::vector<std::pair<T, support::Loc>> read;
+    T t = lower_rec(s, diags, read);
     Loc loc = s.loc;
     std::string f = t->is_atom() || t->is_compound() ? ast::sym_name(t->name) : "";
     uint32_t n = t->arity;
@@ -389,7 +420,24 @@ struct Loader {
 
 }  // namespace
 
-T lower(const SynTerm& s, support::Diagnostics& diags) { return lower_rec(s, diags); }
+T lower(const SynTerm& s, support::Diagnostics& diags) {
+  std::vector<std::pair<T, support::Loc>> read;
+  return lower_plain(s, diags, read);
+}
+
+T lower_located(const SynTerm& s, support::Diagnostics& diags) {
+  std::vector<std::pair<T, support::Loc>> read;
+  T t = lower_rec(s, diags, read);
+  // A formula or expression on its own (a query, a watch) is an occurrence
+  // of its own, the context of the mistakes found in it at run time. Not a
+  // compound of the user's (a fluent key, an action, a call: its identity
+  // matters) nor a built-in action.
+  bool own = t->is_compound() && !t->occ && (ast::is_formula_op(t->op) || t->op == ast::Op::Bel || is_arith(t->op));
+  if (!own) return t;
+  uint32_t occ = ast::new_occurrence(s.loc);
+  for (auto& [x, l] : read) ast::note_subterm(occ, x, l);
+  return ast::with_occurrence(t, occ);
+}
 
 void load_clauses(Domain& d, std::vector<SynTerm> clauses, const std::string& base_dir, support::Diagnostics& diags,
                   const LoadOptions& opt, std::vector<std::string>* redefined, int include_depth) {

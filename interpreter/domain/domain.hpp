@@ -135,6 +135,11 @@ struct LoadOptions {
 
 // Lowers a syntax term to an interned core term (recording locations).
 T lower(const syntax::SynTerm& s, support::Diagnostics& diags);
+// Lowering with source occurrences (ast/occurrence.hpp), as the loader does
+// for every clause: statements are interned per occurrence, and a formula or
+// expression on its own becomes an occurrence (runtime errors in a query or
+// a watch from the command line are located there).
+T lower_located(const syntax::SynTerm& s, support::Diagnostics& diags);
 
 // Loads clauses of one parsed source into `d`. Includes are resolved relative
 // to `base_dir`. Redefinitions are reported (errors, or notes when allowed).

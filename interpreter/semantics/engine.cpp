@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "ast/occurrence.hpp"
 #include "ast/printer.hpp"
 
 namespace pg::semantics {
@@ -65,9 +66,25 @@ support::Loc Engine::recursion_loc(T p) const {
   return l;
 }
 
-void Engine::fail(T at, const std::string& msg) const {
-  throw RuntimeError{at ? ast::loc_of(at) : support::Loc{}, msg};
+namespace {
+bool in_prelude(const support::Loc& l) {
+  return l.known() && support::sources().get(l.file).name.rfind("<stdlib>/", 0) == 0;
 }
+}  // namespace
+
+support::Loc Engine::locate(T at) const {
+  const uint32_t occ = ctx_ ? ctx_->occ : 0;
+  if (at && occ) {
+    support::Loc l = ast::subterm_loc(occ, at);
+    if (l.known()) return l;
+  }
+  if (at && at->occ) return ast::occurrence_loc(at->occ);
+  support::Loc l = at ? ast::loc_of(at) : support::Loc{};
+  if (occ && (!l.known() || in_prelude(l))) return ast::occurrence_loc(occ);  // built at run time
+  return l;
+}
+
+void Engine::fail(T at, const std::string& msg) const { throw RuntimeError{locate(at), msg}; }
 
 // ---------------------------------------------------------------- values
 
@@ -83,10 +100,19 @@ T Engine::fluent_key(T t, State s, const Num* start) {
   return changed ? ast::compound(t->name, std::span<const T>(out, t->arity)) : t;
 }
 
-T Engine::value(T t, State s) { return value_at(t, s, nullptr); }
-bool Engine::holds(T f, State s) { return holds_at(f, s, nullptr); }
+// A term with an occurrence of its own (a query or watch read from the
+// command line or the REPL) is the context of its own mistakes.
+T Engine::value(T t, State s) {
+  Context here(*this, t);
+  return value_at(t, s, nullptr);
+}
+bool Engine::holds(T f, State s) {
+  Context here(*this, f);
+  return holds_at(f, s, nullptr);
+}
 
 Num Engine::number_value(T t, State s) {
+  Context here(*this, t);
   T v = value_at(t, s, nullptr);
   if (!v->is_num()) fail(t, "expected a number, but '" + show(t) + "' is '" + show(v) + "'");
   return v->num;
@@ -573,6 +599,19 @@ T Engine::expand_call(T call) {
   if (!p) fail(call, "undefined procedure or action '" + domain::sig_text(call->name, call->arity) + "'");
   std::vector<ast::Binding> b;
   for (uint32_t i = 0; i < call->arity; ++i) b.push_back({p->params[i], call->arg(i)});
+  if (p->from_stdlib && call->is_compound()) {
+    // A prelude procedure (waitTime): its statements are located at the
+    // user's call, so a mistake in its arguments points there.
+    support::Loc site = locate(call);
+    if (site.known() && !in_prelude(site)) {
+      auto key = std::make_pair(call, ctx_);
+      auto pit = prelude_cache_.find(key);
+      if (pit != prelude_cache_.end()) return pit->second;
+      T body = ast::relocate(ast::subst(p->body, b), ast::new_occurrence(site));
+      prelude_cache_.emplace(key, body);
+      return body;
+    }
+  }
   T body = ast::subst(p->body, b);
   call_cache_.emplace(call, body);
   return body;
@@ -582,11 +621,16 @@ void Engine::prune_dead() {
   auto dead = [](const auto& kv) { return ast::gc::dead(kv.first) || ast::gc::dead(kv.second); };
   std::erase_if(call_cache_, dead);
   std::erase_if(foreach_cache_, dead);
+  std::erase_if(prelude_cache_, [](const auto& kv) {
+    return ast::gc::dead(kv.first.first) || (kv.first.second && ast::gc::dead(kv.first.second)) ||
+           ast::gc::dead(kv.second);
+  });
 }
 
 bool Engine::final(T prog, State s) { return final_rec(prog, s, 0); }
 
 bool Engine::final_rec(T p, State s, int depth) {
+  Context here(*this, p);
   if (depth > kMaxRecursion)
     throw RuntimeError{recursion_loc(p), "no progress: '" + show(p).substr(0, 60) + "' recurses more than " +
                                              std::to_string(kMaxRecursion) +
@@ -705,6 +749,7 @@ Turn Engine::turn(T prog, State s) {
 // Writes turn(p, s) into r (which starts as a default Turn); sequences and
 // parallel programs rewrite their part's result in place.
 void Engine::turn_rec(T p, State s, int depth, bool not_final, Turn& r) {
+  Context here(*this, p);
   if (depth > kMaxRecursion)
     throw RuntimeError{recursion_loc(p), "no progress: program nested more than " + std::to_string(kMaxRecursion) +
                                              " levels deep"};

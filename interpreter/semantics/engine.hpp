@@ -3,6 +3,7 @@
 // One Engine per thread (it keeps caches of expansions).
 #pragma once
 #include <functional>
+#include <map>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -109,6 +110,10 @@ class Engine {
 
   // The location for a "recurses more than ..." error at p.
   support::Loc recursion_loc(T p) const;
+  // The location of a mistake at term `at`: where it was read inside the
+  // statement being turned (the occurrence that is actually running, not an
+  // equal term elsewhere), else where `at` was first read.
+  support::Loc locate(T at) const;
   [[noreturn]] void fail(T at, const std::string& msg) const;
 
   // Drops cached expansions that mention terms a collection is about to free
@@ -151,9 +156,26 @@ class Engine {
   };
   mutable SigEntry action_cache_[64];
 
+  // The statement (a term with a source occurrence) being turned or
+  // evaluated, for locate(); restored when it is left.
+  struct Context {
+    Engine& e;
+    T saved;
+    Context(Engine& en, T p) : e(en), saved(en.ctx_) {
+      if (p->occ) e.ctx_ = p;
+    }
+    ~Context() { e.ctx_ = saved; }
+    Context(const Context&) = delete;
+    Context& operator=(const Context&) = delete;
+  };
+  T ctx_ = nullptr;
+
   const domain::Domain& d_;
   const BeliefView* belief_ = nullptr;
   std::unordered_map<T, T> call_cache_;
+  // Expansions of prelude procedures, per call and calling statement: their
+  // statements are located at the user's call.
+  std::map<std::pair<T, T>, T> prelude_cache_;
   std::unordered_map<T, T> foreach_cache_;
 };
 

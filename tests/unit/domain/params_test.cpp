@@ -1,5 +1,6 @@
 // Unit tests of domain/params: parameter values replace their atoms at
 // load time; the closest-name suggestion for --set.
+#include "ast/occurrence.hpp"
 #include <catch2/catch.hpp>
 
 #include "../support/test_helpers.hpp"
@@ -36,7 +37,7 @@ TEST_CASE("param: an override replaces the default", "[domain][params]") {
   pg::domain::load_stdlib(d, diags);
   pg::domain::load_text(d, "t.pg", "param(rate, 0.25). proc(main, prob(rate, nil)).", diags, {});
   REQUIRE_FALSE(diags.has_errors());
-  CHECK(d.proc(pg::ast::sym("main"), 0)->body == term("prob(0.5, nil)"));
+  CHECK(pg::ast::relocate(d.proc(pg::ast::sym("main"), 0)->body, 0) == term("prob(0.5, nil)"));
   CHECK(d.params.at("rate").overridden);
 }
 

@@ -238,7 +238,8 @@ TEST_CASE("engine: turn of sequences, if, while, let", "[semantics][turn]") {
   // A procedure call expands: waitTime(5) from the prelude.
   t = e.turn(term("waitTime(5)"), s);
   REQUIRE(t.kind == TurnKind::Silent);
-  CHECK(t.prog == term("let(T = start, ?(start >= T + 5))"));
+  // waitTime is the prelude's: its statements are located at the call (ast/occurrence.hpp).
+  CHECK(pg::ast::relocate(t.prog, 0) == term("let(T = start, ?(start >= T + 5))"));
 }
 
 TEST_CASE("engine: turn of withPol and conc", "[semantics][turn]") {

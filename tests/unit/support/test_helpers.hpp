@@ -1,6 +1,7 @@
 // Shared helpers for the interpreter unit tests: build a domain from .pg text,
 // parse a single term, find repository files.
 #pragma once
+#include "ast/occurrence.hpp"
 #include <catch2/catch.hpp>
 
 #include <filesystem>
@@ -41,11 +42,12 @@ struct World {
 
   bool ok() const { return !diags.has_errors(); }
   std::string errors() const { return pg::support::render_all(diags, false); }
-  // The body of procedure name/arity.
+  // The body of procedure name/arity, without its source occurrences (so
+  // that it compares equal to a term parsed with term()).
   T body(const std::string& name, uint32_t arity = 0) const {
     const pg::domain::ProcDecl* p = d.proc(pg::ast::sym(name), arity);
     REQUIRE(p != nullptr);
-    return p->body;
+    return pg::ast::relocate(p->body, 0);
   }
   // The state with every fluent at its default and the clock at `t`.
   State s0(Num t = Num(0)) const { return pg::semantics::make_state(d, t, {}); }
