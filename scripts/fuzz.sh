@@ -3,6 +3,9 @@
 # and runs each for SECONDS (default 60). Usage:
 #   scripts/fuzz.sh [SECONDS-PER-TARGET] [TARGET...]
 # Targets: fuzz_check fuzz_project fuzz_env_line fuzz_repl_input (default all).
+# PGOLOG_FUZZ_RUNS=N also stops each target after N executions (a campaign:
+# PGOLOG_FUZZ_RUNS=1000000); PGOLOG_FUZZ_LOGS=DIR puts the logs there
+# (default build-fuzz/).
 # The corpus grows in build-fuzz/corpus/TARGET across runs (seeded from
 # programs/, tests/ and stdlib/); crashing inputs are written to
 # build-fuzz/crashes/ and the script exits 1. See docs/fuzzing.md.
@@ -35,6 +38,10 @@ seed_env() {  # seed DIR: protocol lines (the first byte picks the chunk size)
 # draws a new seed, which is what a campaign wants.
 seedarg=()
 [ -n "${PGOLOG_FUZZ_SEED:-}" ] && seedarg=(-seed="$PGOLOG_FUZZ_SEED")
+runsarg=()
+[ -n "${PGOLOG_FUZZ_RUNS:-}" ] && runsarg=(-runs="$PGOLOG_FUZZ_RUNS")
+logs=${PGOLOG_FUZZ_LOGS:-$dir}
+mkdir -p "$logs"
 failed=0
 mkdir -p "$dir/crashes"
 for t in "${targets[@]}"; do
@@ -46,11 +53,11 @@ for t in "${targets[@]}"; do
   fi
   dict=()
   [ "$t" != fuzz_env_line ] && dict=(-dict=tests/fuzz/pgolog.dict)
-  log="$dir/$t.log"
+  log="$logs/$t.log"
   set +e
   ASAN_OPTIONS=detect_leaks=0:allocator_may_return_null=1 UBSAN_OPTIONS=print_stacktrace=1 \
     "$dir/tests/fuzz/$t" -max_total_time="$secs" -max_len=4096 -timeout=20 -rss_limit_mb=3072 -print_final_stats=1 \
-    -artifact_prefix="$dir/crashes/$t-" "${seedarg[@]}" "${dict[@]}" "$corpus" "$seeds" > "$log" 2>&1
+    -artifact_prefix="$dir/crashes/$t-" "${seedarg[@]}" "${runsarg[@]}" "${dict[@]}" "$corpus" "$seeds" > "$log" 2>&1
   rc=$?
   set -e
   execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo "?")
@@ -59,7 +66,9 @@ for t in "${targets[@]}"; do
     echo "$t: FAILED (exit $rc) after $execs executions; see $log and $dir/crashes/"
     grep -m5 -E 'ERROR|SUMMARY|runtime error|deadly signal' "$log" || true
   else
-    echo "$t: $execs executions in $secs s, no crash"
+    took=$(grep -o 'Done [0-9]* runs in [0-9]* second' "$log" | grep -o 'in [0-9]*' | grep -o '[0-9]*' || echo "$secs")
+    corp=$(grep -E '^#[0-9]+' "$log" | tail -1 | grep -o 'corp: [0-9]*/[0-9A-Za-z]*' || echo "corp: ?")
+    echo "$t: $execs executions in $took s, $corp, no crash"
   fi
 done
 exit $failed

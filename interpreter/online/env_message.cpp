@@ -16,18 +16,27 @@ struct BadValue {
   std::string why;
 };
 
-// A number from the environment, or BadValue.
+// The refusal of an integer literal (its text) outside int64_t.
+std::string range_refusal(std::string_view text) {
+  return "the integer " + support::quote_prefix(text, 40) + " is out of range (" +
+         (text.starts_with("-") ? "at least -9223372036854775808)" : "at most 9223372036854775807)");
+}
+
+// A number from the environment, or BadValue. A non-integer is the exact
+// decimal nlohmann prints for it (the shortest text that reads back as the
+// same double: "0.1" is 1/10), negative ones too.
 Num json_number(const nlohmann::json& v) {
   if (v.is_number_unsigned()) {
     auto u = v.get<uint64_t>();
-    if (u > static_cast<uint64_t>(INT64_MAX))
-      throw BadValue{"the integer " + std::to_string(u) + " is out of range (at most 9223372036854775807)"};
+    if (u > static_cast<uint64_t>(INT64_MAX)) throw BadValue{range_refusal(std::to_string(u))};
     return Num(static_cast<int64_t>(u));
   }
   if (v.is_number_integer()) return Num(v.get<int64_t>());
   double d = v.get<double>();
   if (!std::isfinite(d)) throw BadValue{"a number must be finite"};
-  if (auto n = Num::parse(v.dump())) return *n;
+  std::string text = v.dump();
+  bool negative = text.starts_with("-");
+  if (auto n = Num::parse(std::string_view(text).substr(negative ? 1 : 0))) return negative ? -*n : *n;
   return Num::inexact(d);
 }
 
@@ -82,7 +91,7 @@ EnvMessage parse_env_message(std::string_view line) {
     j = nlohmann::json::parse(line);
     std::string wide = wide_integer(line);
     if (!wide.empty()) {
-      m.why = "the integer " + support::quote_prefix(wide, 40) + " is out of range (64 bits)";
+      m.why = range_refusal(wide);
       return m;
     }
   } catch (const nlohmann::json::out_of_range&) {

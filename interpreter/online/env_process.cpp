@@ -33,13 +33,29 @@ std::optional<Clock::time_point> deadline_of(int timeout_ms) {
 }  // namespace
 
 bool EnvProcess::start(const std::string& cmd, std::string& err) {
+  // Close-on-exec: a child gets only its own two ends (as 0 and 1), never
+  // the pipes of another child, which would keep that one's input open.
   int in[2], out[2];
-  if (pipe(in) != 0 || pipe(out) != 0) {
+  if (pipe2(in, O_CLOEXEC) != 0) {
     err = "cannot create pipes";
     return false;
   }
+  if (pipe2(out, O_CLOEXEC) != 0) {
+    close(in[0]);
+    close(in[1]);
+    err = "cannot create pipes";
+    return false;
+  }
+  // Signals are blocked across fork until the child has reset its handlers:
+  // a SIGTERM sent to the group at once (stop(true) right after start) must
+  // end the child, not run our handler in it.
+  sigset_t all, old;
+  sigfillset(&all);
+  pthread_sigmask(SIG_SETMASK, &all, &old);
   pid_ = fork();
   if (pid_ < 0) {
+    pthread_sigmask(SIG_SETMASK, &old, nullptr);
+    for (int fd : {in[0], in[1], out[0], out[1]}) close(fd);
     err = "cannot start the environment";
     return false;
   }
@@ -48,16 +64,20 @@ bool EnvProcess::start(const std::string& cmd, std::string& err) {
     signal(SIGINT, SIG_DFL);
     signal(SIGTERM, SIG_DFL);
     signal(SIGPIPE, SIG_DFL);
-    dup2(in[0], 0);
-    dup2(out[1], 1);
-    close(in[0]);
-    close(in[1]);
-    close(out[0]);
-    close(out[1]);
+    pthread_sigmask(SIG_SETMASK, &old, nullptr);
+    // dup2 clears close-on-exec on the copy; an end that already is 0 or 1
+    // (our own stdin/stdout were closed) keeps its number and loses the flag.
+    auto onto = [](int fd, int target) {
+      if (fd == target) fcntl(fd, F_SETFD, 0);
+      else dup2(fd, target);
+    };
+    onto(in[0], 0);
+    onto(out[1], 1);
     execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
   setpgid(pid_, pid_);
+  pthread_sigmask(SIG_SETMASK, &old, nullptr);
   close(in[0]);
   close(out[1]);
   to_ = in[1];
@@ -70,7 +90,7 @@ bool EnvProcess::start(const std::string& cmd, std::string& err) {
 
 bool EnvProcess::fill() {
   char tmp[65536];
-  for (;;) {
+  while (!buf_.full()) {
     ssize_t got = read(from_, tmp, sizeof tmp);
     if (got > 0) {
       buf_.append(tmp, static_cast<size_t>(got));
@@ -81,6 +101,7 @@ bool EnvProcess::fill() {
     eof_ = true;
     return false;
   }
+  return true;
 }
 
 EnvProcess::Io EnvProcess::send(const std::string& line, int timeout_ms) {
@@ -101,8 +122,10 @@ EnvProcess::Io EnvProcess::send(const std::string& line, int timeout_ms) {
       continue;
     }
     if (w < 0 && errno != EAGAIN && errno != EWOULDBLOCK) return Io::Closed;  // EPIPE: it closed its input
-    // The pipe is full: wait until it drains, reading the environment meanwhile.
-    pollfd pf[3] = {{to_, POLLOUT, 0}, {eof_ ? -1 : from_, POLLIN, 0}, {support::interrupt_fd(), POLLIN, 0}};
+    // The pipe is full: wait until it drains, reading the environment
+    // meanwhile, but no more than a maximum line's worth (memory stays bounded;
+    // an environment that writes more without reading then waits too).
+    pollfd pf[3] = {{to_, POLLOUT, 0}, {eof_ || buf_.full() ? -1 : from_, POLLIN, 0}, {support::interrupt_fd(), POLLIN, 0}};
     int wait = left_ms(deadline);
     if (deadline && wait == 0) return Io::Timeout;
     int pr = poll(pf, 3, wait);

@@ -1,7 +1,8 @@
 // The external environment of `pgolog run --env`: a child process started
 // as `/bin/sh -c COMMAND` in its own process group, spoken to over pipes.
-// Reading is linear with a maximum line length (line_buffer.hpp); writing
-// never drops a message (it waits for the environment to read, or fails);
+// Reading is linear with a maximum line length (line_buffer.hpp) and holds
+// at most about one such line; writing never drops a message (it waits for
+// the environment to read, or fails);
 // every wait ends early on SIGINT/SIGTERM (support/interrupt.hpp).
 #pragma once
 #include <sys/types.h>
@@ -35,6 +36,9 @@ class EnvProcess {
   // "was killed by signal 9 (SIGKILL)"; nullopt while it runs. `failed` is
   // set unless it exited with status 0.
   std::optional<std::string> ended(int wait_ms, bool& failed, int& exit_code);
+  // Bytes read from the environment and not yet taken as lines: at most a
+  // maximum line (1 MiB) and one read (64 KiB), whatever it writes.
+  size_t buffered() const { return buf_.pending(); }
   // Ends the environment: closes its input; unless `at_once`, gives it half
   // a second to end by itself; then SIGTERM to its process group, and
   // SIGKILL after a second's grace. Idempotent.

@@ -1,8 +1,16 @@
 #include "online/line_buffer.hpp"
 
+#include <algorithm>
 #include <cstring>
 
 namespace pg::online {
+
+namespace {
+
+// How much of a too-long line next() hands back for the message.
+constexpr size_t kQuotedPrefix = 256;
+
+}  // namespace
 
 void LineBuffer::append(const char* p, size_t n) {
   compact();
@@ -13,6 +21,7 @@ void LineBuffer::compact() {
   // Dropping taken lines costs the bytes kept; doing it only once they are
   // at least half of the buffer keeps the total linear.
   if (start_ > 0 && start_ >= buf_.size() / 2) {
+    work_ += buf_.size() - start_;
     buf_.erase(0, start_);
     start_ = 0;
   }
@@ -23,16 +32,18 @@ LineBuffer::Got LineBuffer::next(std::string& line) {
   size_t have = buf_.size() - start_;
   const void* nl = scanned_ < have ? std::memchr(b + scanned_, '\n', have - scanned_) : nullptr;
   if (!nl) {
+    work_ += have - scanned_;
     scanned_ = have;
     if (have > max_) {
-      line.assign(b, 256 < have ? 256 : have);
+      line.assign(b, std::min(kQuotedPrefix, have));
       return Got::TooLong;
     }
     return Got::None;
   }
   size_t len = static_cast<size_t>(static_cast<const char*>(nl) - b);
+  work_ += len + 1 - scanned_;
   if (len > max_) {
-    line.assign(b, 256);
+    line.assign(b, std::min(kQuotedPrefix, len));
     return Got::TooLong;
   }
   line.assign(b, len);

@@ -4,8 +4,10 @@
 #pragma once
 #include <pthread.h>
 
+#include <condition_variable>
 #include <cstdint>
 #include <functional>
+#include <mutex>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -49,22 +51,48 @@ inline bool load_input(domain::Domain& d, const std::string& text, support::Diag
 }
 
 // Runs fn on a thread with a 512 MiB stack (reserved lazily), like pgolog's
-// main: deep but legal recursion must not look like a crash.
-inline void on_big_stack(const std::function<void()>& fn) {
-  pthread_attr_t attr;
-  pthread_attr_init(&attr);
-  pthread_attr_setstacksize(&attr, size_t(512) << 20);
-  pthread_t th;
-  auto body = [](void* p) -> void* {
-    (*static_cast<const std::function<void()>*>(p))();
-    return nullptr;
-  };
-  if (pthread_create(&th, &attr, body, const_cast<std::function<void()>*>(&fn)) != 0) {
-    fn();
-  } else {
-    pthread_join(th, nullptr);
+// main: deep but legal recursion must not look like a crash. The thread is
+// made once and kept: creating one per input (and ASan's shadow work for its
+// stack) cost more than most inputs.
+class BigStackThread {
+ public:
+  BigStackThread() {
+    pthread_attr_t attr;
+    pthread_attr_init(&attr);
+    pthread_attr_setstacksize(&attr, size_t(512) << 20);
+    if (pthread_create(&th_, &attr, &BigStackThread::loop, this) != 0) __builtin_trap();
+    pthread_attr_destroy(&attr);
   }
-  pthread_attr_destroy(&attr);
+  // Runs fn on the thread and waits for it.
+  void run(const std::function<void()>& fn) {
+    std::unique_lock<std::mutex> lk(m_);
+    job_ = &fn;
+    cv_.notify_all();
+    cv_.wait(lk, [this] { return job_ == nullptr; });
+  }
+
+ private:
+  static void* loop(void* self) {
+    auto* t = static_cast<BigStackThread*>(self);
+    std::unique_lock<std::mutex> lk(t->m_);
+    for (;;) {
+      t->cv_.wait(lk, [t] { return t->job_ != nullptr; });
+      lk.unlock();
+      (*t->job_)();
+      lk.lock();
+      t->job_ = nullptr;
+      t->cv_.notify_all();
+    }
+  }
+  pthread_t th_;
+  std::mutex m_;
+  std::condition_variable cv_;
+  const std::function<void()>* job_ = nullptr;
+};
+
+inline void on_big_stack(const std::function<void()>& fn) {
+  static BigStackThread* t = new BigStackThread;  // never destroyed: it waits for work until exit
+  t->run(fn);
 }
 
 }  // namespace pg::fuzz

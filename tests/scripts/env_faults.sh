@@ -22,32 +22,23 @@ set -u
 PGOLOG=${1:?usage: env_faults.sh PATH/TO/pgolog}
 export NO_COLOR=1
 exec python3 - "$PGOLOG" <<'PY'
-import json, os, signal, subprocess, sys, tempfile, time
+import os, signal, subprocess, sys, time
 sys.path.insert(0, "tests/scripts")
 from checks import ok, finish
+from pgrun import SHIPREJECT as SP, end_of, json_lines, scratch, write
+import pgrun
 
-pg = sys.argv[1]
-SP = "programs/shipreject.pg"
-tmp = tempfile.mkdtemp()
+pg = pgrun.binary()
 
 def py_env(code):
-    path = os.path.join(tmp, f"env{abs(hash(code))}.py")
-    with open(path, "w") as f:
-        f.write(code)
-    return f"python3 {path}"
+    return "python3 " + write(f"env{abs(hash(code))}.py", code)
 
 def run(env, *extra, prog=SP, main="savePaint", timeout=60):
     args = [pg, "run", prog, "--env", env, "--format", "json", *extra]
     if main:
         args += ["--main", main]
-    t0 = time.time()
-    p = subprocess.run(args, capture_output=True, timeout=timeout)
-    secs = time.time() - t0
-    lines = [json.loads(l) for l in p.stdout.decode().splitlines()]  # each line must be valid JSON
-    return p.returncode, lines, p.stderr.decode(), secs, p
-
-def end_of(lines):
-    return lines[-1] if lines and lines[-1].get("event") == "end" else {}
+    r = pgrun.run(args, timeout=timeout)
+    return r.rc, json_lines(r.out), r.err, r.secs, r.proc
 
 # 1. a 20 MB line: the maximum is 1 MiB
 env = py_env("import sys, time\nsys.stdout.write('{\"type\":\"time\",\"t\":\"' + 'x' * 20000000 + '\\n')\nsys.stdout.flush()\ntime.sleep(30)\n")
@@ -71,7 +62,7 @@ ok(p2.returncode == 2 and "--env-timeout needs --env" in p2.stderr, "--env-timeo
 
 # 3. signals end a run cleanly
 for sig, code, name in ((signal.SIGTERM, 143, "signal 15 (SIGTERM)"), (signal.SIGINT, 130, "signal 2 (SIGINT)")):
-    pidfile = os.path.join(tmp, f"env{sig}.pid")
+    pidfile = scratch(f"env{sig}.pid")
     # The environment ignores its input (and SIGINT): only pgolog's TERM/KILL can stop it.
     env = py_env(f"import os, signal, time\nsignal.signal(signal.SIGINT, signal.SIG_IGN)\nopen({pidfile!r}, 'w').write(str(os.getpid()))\ntime.sleep(120)\n")
     proc = subprocess.Popen([pg, "run", SP, "--main", "savePaint", "--format", "json", "--env", env],
@@ -83,8 +74,7 @@ for sig, code, name in ((signal.SIGTERM, 143, "signal 15 (SIGTERM)"), (signal.SI
     time.sleep(0.3)
     proc.send_signal(sig)
     out, err = proc.communicate(timeout=30)
-    lines = [json.loads(l) for l in out.decode().splitlines()]
-    e = end_of(lines)
+    e = end_of(json_lines(out))
     ok(proc.returncode == code, f"{name}: exit {code}", proc.returncode)
     ok(e.get("status") == "interrupted" and name in e.get("message", ""), f"{name}: end event, status interrupted", e)
     envpid = int(open(pidfile).read())
@@ -100,14 +90,12 @@ for sig, code, name in ((signal.SIGTERM, 143, "signal 15 (SIGTERM)"), (signal.SI
         os.kill(envpid, signal.SIGKILL)
 
 # SIGTERM on the simulated world too (a run that waits on the wall clock)
-loop = os.path.join(tmp, "loop.pg")
-open(loop, "w").write("proc(main, while(true, [waitTime(1)])).\n")
+loop = write("loop.pg", "proc(main, while(true, [waitTime(1)])).\n")
 proc = subprocess.Popen([pg, "run", loop, "--format", "json", "--realtime"], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
 time.sleep(1.5)
 proc.send_signal(signal.SIGTERM)
 out, err = proc.communicate(timeout=30)
-lines = [json.loads(l) for l in out.decode().splitlines()]
-e = end_of(lines)
+e = end_of(json_lines(out))
 ok(proc.returncode == 143 and e.get("status") == "interrupted", "sim --realtime + SIGTERM: end event, exit 143", (proc.returncode, e))
 
 # 4. an environment killed by a signal
@@ -134,13 +122,12 @@ ok(rc == 1 and "not valid UTF-8 (byte 0xFF at column 23)" in e.get("message", ""
 ok("\\xFF" in e.get("message", ""), "0xFF in a line: quoted as \\xFF", e)
 
 # 7. 20,000 sends
-many = os.path.join(tmp, "many.pg")
-open(many, "w").write("""fluent(n, number).
+many = write("many.pg", """fluent(n, number).
 observable(n).
 action(bump, [n := n + 1]).
 proc(main, [while(n < 20000, [send(x, n), bump]), ?(start >= 1)]).
 """)
-count = os.path.join(tmp, "count")
+count = scratch("count")
 # Reads slowly at first (the pipe fills, pgolog waits), then counts every line, then answers.
 env = py_env(f"""import sys, time, json
 time.sleep(2)

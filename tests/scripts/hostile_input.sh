@@ -10,34 +10,30 @@ set -u
 PGOLOG=${1:?usage: hostile_input.sh PATH/TO/pgolog}
 export NO_COLOR=1
 exec python3 - "$PGOLOG" <<'PY'
-import json, os, subprocess, sys, tempfile, time
+import json, subprocess, sys
 sys.path.insert(0, "tests/scripts")
 from checks import ok, finish
+from pgrun import SHIPREJECT as SP, write
+import pgrun
 
-pg = sys.argv[1]
-SP = "programs/shipreject.pg"
-tmp = tempfile.mkdtemp()
+pg = pgrun.binary()
 
 def run(args, stdin=b"", timeout=60):
-    t0 = time.time()
-    p = subprocess.run([pg, *args], input=stdin, capture_output=True, timeout=timeout)
-    return p.returncode, p.stdout, p.stderr.decode("utf-8"), time.time() - t0  # stderr must decode
+    r = pgrun.run([pg, *args], stdin=stdin, timeout=timeout)
+    return r.rc, r.out, r.err, r.secs
 
 # 1. a Latin-1 query name in a file ('été' in ISO 8859-1: E9 74 E9)
-lat = os.path.join(tmp, "latin1.pg")
-open(lat, "wb").write(b"fluent(a).\ninitially(a, [0.5 : true, 0.5 : false]).\nquery('\xe9t\xe9', a).\nproc(main, []).\n")
+lat = write("latin1.pg", b"fluent(a).\ninitially(a, [0.5 : true, 0.5 : false]).\nquery('\xe9t\xe9', a).\nproc(main, []).\n")
 for cmd in (["check", lat], ["project", lat, "--format", "json"], ["run", lat, "--format", "json"]):
     rc, out, err, _ = run(cmd)
     ok(rc == 1 and f"{lat}:3:8: error: not valid UTF-8 (byte 0xE9)" in err and out == b"",
        f"{cmd[0]}: Latin-1 in a file is a located error", (rc, err, out))
 # a print in run --format json
-lat2 = os.path.join(tmp, "latin1_print.pg")
-open(lat2, "wb").write(b"proc(main, print('caf\xe9')).\n")
+lat2 = write("latin1_print.pg", b"proc(main, print('caf\xe9')).\n")
 rc, out, err, _ = run(["run", lat2, "--format", "json"])
 ok(rc == 1 and ":1:22: error: not valid UTF-8 (byte 0xE9)" in err, "print('caf\\xe9'): located error", err)
 # the same names in UTF-8 are fine
-utf = os.path.join(tmp, "utf8.pg")
-open(utf, "wb").write("fluent(a).\ninitially(a, [0.5 : true, 0.5 : false]).\nquery('été', a).\nproc(main, print('café')).\n".encode())
+utf = write("utf8.pg", "fluent(a).\ninitially(a, [0.5 : true, 0.5 : false]).\nquery('été', a).\nproc(main, print('café')).\n".encode())
 rc, out, err, _ = run(["project", utf, "--format", "json"])
 ok(rc == 0 and json.loads(out)["queries"][0]["name"] == "été" and json.loads(out)["queries"][0]["value"] == 0.5,
    "UTF-8 names pass through to JSON (P(a) = 0.5)", (rc, out, err))
