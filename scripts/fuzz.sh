@@ -3,9 +3,8 @@
 # and runs each for SECONDS (default 60). Usage:
 #   scripts/fuzz.sh [SECONDS-PER-TARGET] [TARGET...]
 # Targets: fuzz_check fuzz_project fuzz_env_line fuzz_repl_input (default all).
-# PGOLOG_FUZZ_RUNS=N also stops each target after N executions (a campaign:
-# PGOLOG_FUZZ_RUNS=1000000); PGOLOG_FUZZ_LOGS=DIR puts the logs there
-# (default build-fuzz/).
+# PGOLOG_FUZZ_RUNS=N: a campaign, each target until N executions (or
+# SECONDS); PGOLOG_FUZZ_LOGS=DIR puts the logs there (default build-fuzz/).
 # The corpus grows in build-fuzz/corpus/TARGET across runs (seeded from
 # programs/, tests/ and stdlib/); crashing inputs are written to
 # build-fuzz/crashes/ and the script exits 1. See docs/fuzzing.md.
@@ -38,10 +37,15 @@ seed_env() {  # seed DIR: protocol lines (the first byte picks the chunk size)
 # draws a new seed, which is what a campaign wants.
 seedarg=()
 [ -n "${PGOLOG_FUZZ_SEED:-}" ] && seedarg=(-seed="$PGOLOG_FUZZ_SEED")
-runsarg=()
-[ -n "${PGOLOG_FUZZ_RUNS:-}" ] && runsarg=(-runs="$PGOLOG_FUZZ_RUNS")
 logs=${PGOLOG_FUZZ_LOGS:-$dir}
 mkdir -p "$logs"
+# A fuzzing process keeps every input's source text and interned terms (the
+# process-wide tables pgolog keeps for its diagnostics): a few KB an
+# execution. So a campaign (PGOLOG_FUZZ_RUNS) runs in processes of at most
+# PGOLOG_FUZZ_SEGMENT executions (default 100000), each resuming from the
+# corpus the one before left, until it has RUNS executions or SECONDS pass.
+runs=${PGOLOG_FUZZ_RUNS:-}
+segment=${PGOLOG_FUZZ_SEGMENT:-100000}
 failed=0
 mkdir -p "$dir/crashes"
 for t in "${targets[@]}"; do
@@ -54,21 +58,38 @@ for t in "${targets[@]}"; do
   dict=()
   [ "$t" != fuzz_env_line ] && dict=(-dict=tests/fuzz/pgolog.dict)
   log="$logs/$t.log"
-  set +e
-  ASAN_OPTIONS=detect_leaks=0:allocator_may_return_null=1 UBSAN_OPTIONS=print_stacktrace=1 \
-    "$dir/tests/fuzz/$t" -max_total_time="$secs" -max_len=4096 -timeout=20 -rss_limit_mb=3072 -print_final_stats=1 \
-    -artifact_prefix="$dir/crashes/$t-" "${seedarg[@]}" "${runsarg[@]}" "${dict[@]}" "$corpus" "$seeds" > "$log" 2>&1
-  rc=$?
-  set -e
-  execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo "?")
-  if [ $rc -ne 0 ]; then
+  : > "$log"
+  total=0 procs=0 rc=0 t0=$(date +%s)
+  while :; do
+    left=$((secs - ($(date +%s) - t0)))
+    [ "$left" -gt 0 ] || break
+    runsarg=()
+    if [ -n "$runs" ]; then
+      want=$((runs - total))
+      [ "$want" -gt 0 ] || break
+      [ "$want" -gt "$segment" ] && want=$segment
+      runsarg=(-runs="$want")
+    fi
+    procs=$((procs + 1))
+    echo "=== process $procs: ${runsarg[*]:-} -max_total_time=$left" >> "$log"
+    set +e
+    ASAN_OPTIONS=detect_leaks=0:allocator_may_return_null=1 UBSAN_OPTIONS=print_stacktrace=1 \
+      "$dir/tests/fuzz/$t" -max_total_time="$left" -max_len=4096 -timeout=20 -rss_limit_mb=3072 -print_final_stats=1 \
+      -artifact_prefix="$dir/crashes/$t-" "${seedarg[@]}" "${runsarg[@]}" "${dict[@]}" "$corpus" "$seeds" >> "$log" 2>&1
+    rc=$?
+    set -e
+    got=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | tail -1 | grep -o '[0-9]*$' || echo 0)
+    [ "$rc" -eq 0 ] && total=$((total + got))
+    [ "$rc" -eq 0 ] && [ -n "$runs" ] || break
+  done
+  took=$(($(date +%s) - t0))
+  files=$(find "$corpus" -type f | wc -l)
+  if [ "$rc" -ne 0 ]; then
     failed=1
-    echo "$t: FAILED (exit $rc) after $execs executions; see $log and $dir/crashes/"
+    echo "$t: FAILED (exit $rc) after $total executions in earlier processes; see $log and $dir/crashes/"
     grep -m5 -E 'ERROR|SUMMARY|runtime error|deadly signal' "$log" || true
   else
-    took=$(grep -o 'Done [0-9]* runs in [0-9]* second' "$log" | grep -o 'in [0-9]*' | grep -o '[0-9]*' || echo "$secs")
-    corp=$(grep -E '^#[0-9]+' "$log" | tail -1 | grep -o 'corp: [0-9]*/[0-9A-Za-z]*' || echo "corp: ?")
-    echo "$t: $execs executions in $took s, $corp, no crash"
+    echo "$t: $total executions in $took s ($procs processes), corpus $files files, no crash"
   fi
 done
 exit $failed
