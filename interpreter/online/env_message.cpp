@@ -3,6 +3,7 @@
 #include <cctype>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "support/utf8.hpp"
 
@@ -87,11 +88,23 @@ EnvMessage parse_env_message(std::string_view line) {
     return m;
   }
   nlohmann::json j;
+  std::string twice;  // a key of the message given twice (nlohmann keeps the last)
+  std::set<std::string> keys;
+  auto note_key = [&](int depth, nlohmann::json::parse_event_t ev, nlohmann::json& parsed) {
+    if (depth == 1 && ev == nlohmann::json::parse_event_t::key && twice.empty() &&
+        !keys.insert(parsed.get<std::string>()).second)
+      twice = parsed.get<std::string>();
+    return true;
+  };
   try {
-    j = nlohmann::json::parse(line);
+    j = nlohmann::json::parse(line, note_key);
     std::string wide = wide_integer(line);
     if (!wide.empty()) {
       m.why = range_refusal(wide);
+      return m;
+    }
+    if (!twice.empty()) {
+      m.why = "the key \"" + support::quote_prefix(twice, 40) + "\" appears twice";
       return m;
     }
   } catch (const nlohmann::json::out_of_range&) {

@@ -20,8 +20,9 @@ struct EnvMessage {
 
 // Parses one line (without its newline). Blank lines are Kind::Blank. Bad:
 // ill-formed UTF-8 (the offending byte and column named), not JSON, not an
-// object with a string "type", an unknown type, a missing or ill-typed field,
-// a number that is not finite or an integer outside the 64-bit range.
+// object with a string "type", a key given twice, an unknown type, a missing
+// or ill-typed field, a number that is not finite or an integer outside the
+// signed 64-bit range (anywhere in the line). Other keys are ignored.
 EnvMessage parse_env_message(std::string_view line);
 
 }  // namespace pg::online

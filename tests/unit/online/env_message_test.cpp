@@ -99,6 +99,17 @@ TEST_CASE("env message: unknown fields are ignored", "[online]") {
         "the integer 99999999999999999999 is out of range (at most 9223372036854775807)");
 }
 
+TEST_CASE("env message: a key given twice is refused", "[online]") {
+  // JSON leaves duplicate names to the reader (RFC 8259 4); taking the last
+  // one silently would hide a broken environment.
+  CHECK(why("{\"type\":\"time\",\"t\":5,\"t\":3}") == "the key \"t\" appears twice");
+  CHECK(why("{\"type\":\"reply\",\"type\":\"time\",\"t\":1}") == "the key \"type\" appears twice");
+  // the same key in different (nested, ignored) objects is fine
+  EnvMessage m = parse_env_message("{\"type\":\"time\",\"t\":1,\"a\":{\"t\":2},\"b\":{\"t\":3}}");
+  REQUIRE(m.kind == Kind::Time);
+  CHECK(m.t == Num(1));
+}
+
 TEST_CASE("env message: not JSON, not an object, a wrong type", "[online]") {
   CHECK(why("hello") == "not valid JSON");
   CHECK(why("{\"type\":\"time\",\"t\":1") == "not valid JSON");         // unclosed
