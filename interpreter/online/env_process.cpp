@@ -145,7 +145,7 @@ EnvProcess::Io EnvProcess::read_line(std::string& line, int timeout_ms) {
     LineBuffer::Got g = eof_ ? buf_.rest(line) : buf_.next(line);
     if (g == LineBuffer::Got::Line) return Io::Ok;
     if (g == LineBuffer::Got::TooLong) return Io::TooLong;
-    if (eof_) return Io::Eof;
+    if (eof_ || from_ < 0) return Io::Eof;  // from_ < 0: stopped, nothing more can come
     int wait = left_ms(deadline);
     if (deadline && wait == 0) return Io::Timeout;
     pollfd pf[2] = {{from_, POLLIN, 0}, {support::interrupt_fd(), POLLIN, 0}};

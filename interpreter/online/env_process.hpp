@@ -30,7 +30,8 @@ class EnvProcess {
   // timeout_ms < 0: no limit. Closed: the environment no longer reads its input.
   Io send(const std::string& line, int timeout_ms);
   // Reads one line. timeout_ms < 0 waits without limit. Eof: the
-  // environment closed its output. TooLong: `line` holds its first bytes.
+  // environment closed its output (or was stopped). TooLong: `line` holds
+  // its first 256 bytes.
   Io read_line(std::string& line, int timeout_ms);
   // How the command ended, if it has within wait_ms: "exited with status 3",
   // "was killed by signal 9 (SIGKILL)"; nullopt while it runs. `failed` is

@@ -172,11 +172,13 @@ TEST_CASE("env process: sending to a child that no longer reads", "[online]") {
     CHECK(seconds_since(t0) >= 0.29);
     p.stop(true);
   }
-  SECTION("after stop: Closed") {
+  SECTION("after stop: Closed, and reading ends at once") {
     EnvProcess p;
     start(p, "cat");
     p.stop(true);
     CHECK(p.send("x", 1000) == Io::Closed);
+    std::string line;
+    CHECK(p.read_line(line, -1) == Io::Eof);  // without a limit: it must not wait forever
   }
 }
 
