@@ -1,0 +1,264 @@
+// The Engine: values of terms and truth of formulas in a state (LANGUAGE.md §2, §4).
+#include "semantics/engine.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "ast/occurrence.hpp"
+#include "semantics/engine_detail.hpp"
+
+namespace pg::semantics {
+
+using namespace detail;
+
+// ---------------------------------------------------------------- values
+
+T Engine::fluent_key(T t, State s, const Num* start) {
+  if (t->is_atom()) return t;
+  ast::ArgBuf outbuf(t->arity);
+  T* out = outbuf.data();
+  bool changed = false;
+  for (uint32_t i = 0; i < t->arity; ++i) {
+    out[i] = value_at(t->arg(i), s, start);
+    changed = changed || out[i] != t->arg(i);
+  }
+  return changed ? ast::compound(t->name, std::span<const T>(out, t->arity)) : t;
+}
+
+// A term with an occurrence of its own (a query or watch read from the
+// command line or the REPL) is the context of its own mistakes.
+T Engine::value(T t, State s) {
+  Context here(*this, t);
+  return value_at(t, s, nullptr);
+}
+bool Engine::holds(T f, State s) {
+  Context here(*this, f);
+  return holds_at(f, s, nullptr);
+}
+
+Num Engine::number_value(T t, State s) {
+  Context here(*this, t);
+  T v = value_at(t, s, nullptr);
+  if (!v->is_num()) fail(t, "expected a number, but '" + show(t) + "' is '" + show(v) + "'");
+  return v->num;
+}
+
+bool Engine::eval_num(T t, State s, const Num* start, Num& out) {
+  if (t->kind == Kind::Number) {
+    out = t->num;
+    return true;
+  }
+  switch (t->op) {
+    case Op::Start:
+      out = start ? *start : s->start;
+      return true;
+    case Op::Add:
+    case Op::Sub:
+    case Op::Mul:
+    case Op::Div: {
+      Num a, b;
+      if (!eval_num(t->arg(0), s, start, a) || !eval_num(t->arg(1), s, start, b)) return false;
+      if (t->op == Op::Add) out = a + b;
+      else if (t->op == Op::Sub) out = a - b;
+      else if (t->op == Op::Mul) out = a * b;
+      else if (b.is_zero()) return false;
+      else out = a / b;
+      return true;
+    }
+    case Op::Minus: {
+      Num a;
+      if (!eval_num(t->arg(0), s, start, a)) return false;
+      out = -a;
+      return true;
+    }
+    default: {
+      if (t->kind != Kind::Atom && t->kind != Kind::Compound) return false;
+      T v = value_at(t, s, start);
+      if (!v->is_num()) return false;
+      out = v->num;
+      return true;
+    }
+  }
+}
+
+T Engine::value_at(T t, State s, const Num* start) {
+  switch (t->kind) {
+    case Kind::Number:
+    case Kind::String:
+      return t;
+    case Kind::Var:
+      fail(t, "unbound variable '" + ast::sym_name(t->name) + "'");
+    case Kind::Atom:
+    case Kind::Compound:
+      break;
+  }
+  switch (t->op) {
+    case Op::Start:
+      return ast::number(start ? *start : s->start);
+    case Op::Nil:
+    case Op::True:
+    case Op::False:
+      return t;
+    case Op::Add:
+    case Op::Sub:
+    case Op::Mul:
+    case Op::Div: {
+      Num r;
+      if (eval_num(t, s, start, r)) {
+        if (r.is_nan()) fail(t, "arithmetic in '" + show(t) + "' has no defined value (NaN, e.g. inf - inf)");
+        return ast::number(r);
+      }
+      T a = value_at(t->arg(0), s, start), b = value_at(t->arg(1), s, start);
+      if (!a->is_num() || !b->is_num())
+        fail(t, "arithmetic on a non-number in '" + show(t) + "' ('" + show(a) + "', '" + show(b) + "')");
+      if (t->op == Op::Add) return ast::number(a->num + b->num);
+      if (t->op == Op::Sub) return ast::number(a->num - b->num);
+      if (t->op == Op::Mul) return ast::number(a->num * b->num);
+      if (b->num.is_zero()) fail(t, "division by zero in '" + show(t) + "'");
+      return ast::number(a->num / b->num);
+    }
+    case Op::Minus: {
+      Num r;
+      if (eval_num(t, s, start, r)) return ast::number(r);
+      T a = value_at(t->arg(0), s, start);
+      if (!a->is_num()) fail(t, "arithmetic on a non-number in '" + show(t) + "'");
+      return ast::number(-a->num);
+    }
+    case Op::Bel: {
+      if (!belief_) fail(t, "'bel' needs a belief state: use it in a program given to 'run' or in a closed-loop projection");
+      return ast::number(belief_->bel(t->arg(0)));
+    }
+    case Op::Reg:
+      return value_of(d_, s, fluent_key(t, s, start));
+    case Op::Cons: {
+      std::vector<T> el;
+      if (!ast::list_elems(t, el)) return t;
+      for (auto& e : el) e = value_at(e, s, start);
+      return ast::list(el);
+    }
+    default:
+      if (ast::is_formula_op(t->op)) return bool_atom(holds_at(t, s, start));
+      break;
+  }
+  if (d_.fluent(t->name, t->arity)) return value_of(d_, s, fluent_key(t, s, start));
+  if (t->is_atom()) return t;
+  return fluent_key(t, s, start);  // a constructor term: arguments evaluated
+}
+
+bool Engine::holds_at(T f, State s, const Num* start) {
+  switch (f->kind) {
+    case Kind::Var:
+      fail(f, "unbound variable '" + ast::sym_name(f->name) + "'");
+    case Kind::Number:
+    case Kind::String:
+      fail(f, "'" + show(f) + "' is not a formula");
+    default:
+      break;
+  }
+  switch (f->op) {
+    case Op::True:
+      return true;
+    case Op::False:
+      return false;
+    case Op::And:
+      for (T a : f->args())
+        if (!holds_at(a, s, start)) return false;
+      return true;
+    case Op::Or:
+      for (T a : f->args())
+        if (holds_at(a, s, start)) return true;
+      return false;
+    case Op::Neg:
+      return !holds_at(f->arg(0), s, start);
+    case Op::Implies:
+      return !holds_at(f->arg(0), s, start) || holds_at(f->arg(1), s, start);
+    case Op::Equiv:
+      return holds_at(f->arg(0), s, start) == holds_at(f->arg(1), s, start);
+    case Op::Eq:
+    case Op::Neq: {
+      Num x, y;
+      bool eq = numeric_expr(f->arg(0)) && numeric_expr(f->arg(1)) && eval_num(f->arg(0), s, start, x) &&
+                        eval_num(f->arg(1), s, start, y)
+                    ? support::compare_values(x, y) == 0
+                    : values_equal(value_at(f->arg(0), s, start), value_at(f->arg(1), s, start));
+      return f->op == Op::Eq ? eq : !eq;
+    }
+    case Op::Lt:
+    case Op::Le:
+    case Op::Gt:
+    case Op::Ge: {
+      Num x, y;
+      if (eval_num(f->arg(0), s, start, x) && eval_num(f->arg(1), s, start, y)) {
+        if (x.is_nan() || y.is_nan())
+          fail(f, "cannot compare an undefined number (NaN) in '" + show(f) + "'");
+        int c = support::compare_values(x, y);
+        if (f->op == Op::Lt) return c < 0;
+        if (f->op == Op::Le) return c <= 0;
+        if (f->op == Op::Gt) return c > 0;
+        return c >= 0;
+      }
+      T a = value_at(f->arg(0), s, start), b = value_at(f->arg(1), s, start);
+      if (!a->is_num() || !b->is_num())
+        fail(f, "cannot compare non-numbers in '" + show(f) + "' ('" + show(a) + "', '" + show(b) + "')");
+      int c = support::compare_values(a->num, b->num);
+      if (f->op == Op::Lt) return c < 0;
+      if (f->op == Op::Le) return c <= 0;
+      if (f->op == Op::Gt) return c > 0;
+      return c >= 0;
+    }
+    case Op::Some:
+    case Op::All: {
+      T b = f->arg(0);
+      bool some = f->op == Op::Some;
+      if (b->is_var()) {
+        // some(P, btest(F, P) & G): P is bound by the btest conjunct.
+        std::vector<T> conj, stack{f->arg(1)};
+        while (!stack.empty()) {
+          T c = stack.back();
+          stack.pop_back();
+          if (c->op == Op::And) {
+            for (size_t i = c->arity; i-- > 0;) stack.push_back(c->arg(i));
+          } else {
+            conj.push_back(c);
+          }
+        }
+        for (T c : conj)
+          if (c->op == Op::BTest && c->arg(1)->is_var() && c->arg(1)->name == b->name) {
+            if (!belief_) fail(c, "'btest' needs a belief state: use it in a program given to 'run' or in a closed-loop projection");
+            Num p = belief_->bel(c->arg(0));
+            return holds_at(ast::subst1(f->arg(1), b->name, ast::number(p)), s, start);
+          }
+        fail(f, "'" + show(f) + "': a variable without a domain must be bound by a conjunct btest(F, " +
+                    ast::sym_name(b->name) + ")");
+      }
+      if (b->op != Op::Colon || !b->arg(0)->is_var()) fail(f, "expected some(X : Domain, F) in '" + show(f) + "'");
+      auto elems = d_.domain_elems(b->arg(1));
+      if (!elems) {
+        T dv = value_at(b->arg(1), s, start);
+        elems = d_.domain_elems(dv);
+        if (!elems) fail(b->arg(1), "unknown domain '" + show(b->arg(1)) + "'");
+      }
+      for (T e : *elems) {
+        bool h = holds_at(ast::subst1(f->arg(1), b->arg(0)->name, e), s, start);
+        if (some && h) return true;
+        if (!some && !h) return false;
+      }
+      return !some;
+    }
+    case Op::BTest: {
+      if (!belief_) fail(f, "'btest' needs a belief state: use it in a program given to 'run' or in a closed-loop projection");
+      Num p = belief_->bel(f->arg(0));
+      T v = value_at(f->arg(1), s, start);
+      if (!v->is_num()) fail(f, "btest(F, P) needs a number P, got '" + show(v) + "'");
+      return support::compare_values(p, v->num) == 0;
+    }
+    default:
+      break;
+  }
+  T v = value_at(f, s, start);
+  if (v->op == Op::True) return true;
+  if (v->op == Op::False) return false;
+  fail(f, "'" + show(f) + "' is not a boolean (its value is '" + show(v) + "')");
+}
+
+}  // namespace pg::semantics
