@@ -198,6 +198,72 @@ def project_naive(resolve, starts, stats):
     return final, blocked, ends
 
 
+def project_fused(expand, starts, stats, merge=True):
+    """The same agenda of buckets, but each time point of a root compiled by
+    hand into one piece: `expand(config, t)` returns the root's runs to the
+    end of its time point, ((JUMP or FINAL, probability, time, config), ...),
+    so silent steps and same-time STEPs cost no node of their own; runs
+    meeting at the next time point are merged in its bucket (the issue's
+    "40-line" dynamic program). Without merging, a stack of runs."""
+    final = 0
+    ends = {}
+    nconf = ntrans = nmerge = 0
+    peak = stats["peak_configurations"]
+    if not merge:
+        stack = [(t, c, w) for w, t, c in reversed(starts)]
+        while stack:
+            if len(stack) > peak:
+                peak = len(stack)
+            now, c, w = stack.pop()
+            nconf += 1
+            for k, p, t2, c2 in reversed(expand(c, now)):
+                ntrans += 1
+                if k == JUMP:
+                    stack.append((t2, c2, w * p))
+                else:
+                    final += w * p
+                    key = (t2, c2[1:])
+                    ends[key] = ends.get(key, 0) + w * p
+    else:
+        agenda = {}
+        times = []
+        for w, t, c in starts:
+            b = agenda.get(t)
+            if b is None:
+                b = agenda[t] = {}
+                heapq.heappush(times, t)
+            b[c] = b.get(c, 0) + w
+        while times:
+            now = heapq.heappop(times)
+            bucket = agenda.pop(now)
+            nconf += len(bucket)
+            if len(bucket) > peak:
+                peak = len(bucket)
+            for c in sorted(bucket):
+                w = bucket[c]
+                for k, p, t2, c2 in expand(c, now):
+                    ntrans += 1
+                    if k == JUMP:
+                        b = agenda.get(t2)
+                        if b is None:
+                            b = agenda[t2] = {}
+                            heapq.heappush(times, t2)
+                        if c2 in b:
+                            b[c2] += w * p
+                            nmerge += 1
+                        else:
+                            b[c2] = w * p
+                    else:
+                        final += w * p
+                        key = (t2, c2[1:])
+                        ends[key] = ends.get(key, 0) + w * p
+    stats["configurations"] += nconf
+    stats["transitions"] += ntrans
+    stats["merges"] += nmerge
+    stats["peak_configurations"] = peak
+    return final, 0, ends
+
+
 # ------------------------------------------------------------------ programs
 # Each program is compiled by hand: the program points are named after what
 # remains to be done; the comment at each point is the pGOLOG program it
@@ -230,11 +296,21 @@ def coin_program(n, one):
             return (JUMP, t + 1, (TEST, t + 1))
         return step_wait                     # up or down: Poss true, no effect
 
+    def fused(c, t):
+        # the time point of root c in one piece: [?(start >= W), while] ->
+        # while -> prob -> up | down -> waitTime(1): two runs to t + 1
+        if c[0] == TEST and t < c[1]:
+            return ((JUMP, one, c[1], c),)
+        if t >= n:
+            return ((FINAL, one, t, c),)
+        nxt = (TEST, t + 1)
+        return ((JUMP, half, t + 1, nxt), (JUMP, half, t + 1, nxt))
+
     def queries(final, ends):
         dur = sum(w * t for (t, _), w in ends.items()) / final if final else None
         return {"duration": dur}
 
-    return resolve, [(one, 0, (MAIN, 0))], queries
+    return resolve, fused, [(one, 0, (MAIN, 0))], queries
 
 
 def heads_program(n, one):
@@ -256,12 +332,20 @@ def heads_program(n, one):
             return (STEP, ((one, (WAIT, 0, k + 1)),))
         return (STEP, ((one, (WAIT, 0, k)),))
 
+    def fused(c, t):
+        k = c[2]
+        if c[0] == TEST and t < c[1]:
+            return ((JUMP, one, c[1], c),)
+        if t >= n:
+            return ((FINAL, one, t, c),)
+        return ((JUMP, half, t + 1, (TEST, t + 1, k + 1)), (JUMP, half, t + 1, (TEST, t + 1, k)))
+
     def queries(final, ends):
         half_mass = sum(w for (_, s), w in ends.items() if s[1] * 2 == n)
         mean = sum(w * s[1] for (_, s), w in ends.items()) / final if final else None
         return {"half": half_mass, "meanHeads": mean}
 
-    return resolve, [(one, 0, (MAIN, 0, 0))], queries
+    return resolve, fused, [(one, 0, (MAIN, 0, 0))], queries
 
 
 def widgets_initial(n, one):
@@ -311,22 +395,41 @@ def widgets_program(n, one):
             return (STEP, ((one, (REST, 0, i + 1, fl, det | 1 << i, nd + 1)),))
         return rest(i, fl, det, nd, t)        # main (i = 0) or a foreach's rest
 
+    def fused(c, t):
+        # [?(start >= W), if(fl(w_i), prob(0.9, detect(w_i))), foreach(i + 1)]
+        # in one piece: one or two runs to the next widget's test (or nil)
+        pc, wake, i, fl, det, nd = c
+        if pc == MAIN:
+            return ((JUMP, one, t + 1, (TEST, t + 1, 0, fl, det, nd)),) if n else ((FINAL, one, t, c),)
+        if t < wake:
+            return ((JUMP, one, wake, c),)
+        j = i + 1
+        if j == n:
+            if fl >> i & 1:
+                return ((FINAL, p_det, t, (REST, 0, j, fl, det | 1 << i, nd + 1)),
+                        (FINAL, p_miss, t, (REST, 0, j, fl, det, nd)))
+            return ((FINAL, one, t, (REST, 0, j, fl, det, nd)),)
+        if fl >> i & 1:
+            return ((JUMP, p_det, t + 1, (TEST, t + 1, j, fl, det | 1 << i, nd + 1)),
+                    (JUMP, p_miss, t + 1, (TEST, t + 1, j, fl, det, nd)))
+        return ((JUMP, one, t + 1, (TEST, t + 1, j, fl, det, nd)),)
+
     def queries(final, ends):
         alld = sum(w for (_, s), w in ends.items() if s[2] & ~s[3] == 0)
         mean = sum(w * s[4] for (_, s), w in ends.items()) / final if final else None
         return {"allDetected": alld, "detectedCount": mean}
 
     starts = [[(w, 0, (MAIN, 0, 0, fl, 0, 0))] for w, fl in widgets_initial(n, one)]
-    return resolve, starts, queries
+    return resolve, fused, starts, queries
 
 
 PROGRAMS = {"coin": coin_program, "heads": heads_program, "widgets": widgets_program}
 
 
-def project(name, n, merge=True, exact=False):
+def project(name, n, merge=True, exact=False, fused=False):
     """Projects benchmark `name` with size n; returns the JSON document."""
     one = Fraction(1) if exact else 1.0
-    resolve, starts, queries = PROGRAMS[name](n, one)
+    resolve, expand, starts, queries = PROGRAMS[name](n, one)
     # pgolog splits into classes only with merging (docs/architecture.md)
     if name != "widgets":
         classes = [starts]
@@ -335,7 +438,11 @@ def project(name, n, merge=True, exact=False):
     else:
         classes = [[s for cls in starts for s in cls]]
     stats = {"configurations": 0, "transitions": 0, "merges": 0, "peak_configurations": 0}
-    drive = project_exact if merge else project_naive
+    if fused:
+        def drive(_, cls, st):
+            return project_fused(expand, cls, st, merge)
+    else:
+        drive = project_exact if merge else project_naive
     final = blocked = 0 * one
     ends = {}
     t0 = time.perf_counter()
@@ -350,7 +457,7 @@ def project(name, n, merge=True, exact=False):
             ends[k] = ends.get(k, 0) + w
     qs = queries(final, ends)
     stats["seconds"] = time.perf_counter() - t0
-    doc = {"program": name, "n": n, "merge": merge, "final": float(final), "blocked": float(blocked),
+    doc = {"program": name, "n": n, "merge": merge, "fused": fused, "final": float(final), "blocked": float(blocked),
            "queries": {k: (None if v is None else float(v)) for k, v in qs.items()}, "stats": stats}
     if exact:
         doc["exact"] = {k: (None if v is None else str(v)) for k, v in qs.items()}
@@ -391,11 +498,14 @@ def check():
                 if not merge and name != "widgets" and n > 16:
                     continue
                 for exact in (False, True):
-                    d = project(name, n, merge, exact)
-                    good = agrees(d, name, n) and (d["final_exact"] == "1" if exact else abs(d["final"] - 1) < 1e-12)
-                    ok &= good
-                    print(f"{'ok ' if good else 'BAD'} {name} N={n} {'merge' if merge else 'no-merge'} "
-                          f"{'exact' if exact else 'double'}: {d.get('exact', d['queries'])}")
+                    for fused in (False, True):
+                        d = project(name, n, merge, exact, fused)
+                        good = agrees(d, name, n) and (d["final_exact"] == "1" if exact
+                                                       else abs(d["final"] - 1) < 1e-12)
+                        ok &= good
+                        print(f"{'ok ' if good else 'BAD'} {name} N={n} {'merge' if merge else 'no-merge'} "
+                              f"{'exact' if exact else 'double'} {'fused' if fused else 'nodes'}: "
+                              f"{d.get('exact', d['queries'])}")
     return ok
 
 
@@ -405,13 +515,15 @@ def main():
     ap.add_argument("n", nargs="?", type=int)
     ap.add_argument("--no-merge", action="store_true", help="trace enumeration, like pgolog --no-merge")
     ap.add_argument("--exact", action="store_true", help="Fraction weights, like pgolog --exact")
+    ap.add_argument("--fused", action="store_true",
+                    help="each time point of a root compiled into one piece (no node per silent step or STEP)")
     ap.add_argument("--check", action="store_true", help="compare with the hand values at small sizes")
     a = ap.parse_args()
     if a.check:
         sys.exit(0 if check() else 1)
     if a.program is None or a.n is None or a.n < 0:
         ap.error("give a program and a size N >= 0 (or --check)")
-    print(json.dumps(project(a.program, a.n, not a.no_merge, a.exact)))
+    print(json.dumps(project(a.program, a.n, not a.no_merge, a.exact, a.fused)))
 
 
 if __name__ == "__main__":
