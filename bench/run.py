@@ -1,9 +1,11 @@
 #!/usr/bin/env python3
 """pgolog benchmark suite: prints one table with, per benchmark, the size, the
 exact time, configurations (transitions) per second, the naive (--no-merge)
-time where feasible and the ratio, sampling time and error, threads 1 vs 2.
+time where feasible and the ratio, sampling time and error, threads 1 vs 2;
+then the table of issue 10's targets: pgolog against the plain-CPython
+baseline (bench/baseline.py) on the same workloads, measured in this run.
 
-  python3 bench/run.py [--pgolog build/pgolog] [--quick]
+  python3 bench/run.py [--pgolog build/pgolog] [--quick] [--only targets|suite]
 
 Everything runs in this one invocation on this machine, so the ratios compare
 like with like. Expected values in the 'error' column are the hand-computed
@@ -16,11 +18,18 @@ import platform
 import subprocess
 import sys
 import tempfile
+import statistics
 import time
 from fractions import Fraction
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
+sys.path.insert(0, HERE)
+import baseline  # noqa: E402  (the hand values and their comparison)
+
+# The baseline runs on Debian's plain CPython (python3 from /usr/bin), not
+# whatever python3 is first on the PATH.
+PYTHON = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.executable
 
 
 def run(exe, args, timeout=600):
@@ -108,10 +117,31 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--pgolog", default=os.path.join(ROOT, "build", "pgolog"))
     ap.add_argument("--quick", action="store_true", help="smaller sizes (for a smoke test)")
+    ap.add_argument("--only", choices=["targets", "suite"],
+                    help="only issue 10's targets against the baseline, or only the suite's table")
     a = ap.parse_args()
     exe = a.pgolog
-    rows = []
     tmp = tempfile.mkdtemp(prefix="pgolog-bench-")
+    print(f"pgolog benchmarks on {platform.node()} ({os.cpu_count()} cores, {platform.machine()}), "
+          f"{time.strftime('%Y-%m-%d %H:%M')}, load average {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
+    if a.only != "targets":
+        suite(exe, a.quick, tmp)
+    if a.only != "suite":
+        targets(exe, a.quick, tmp)
+
+
+def print_table(head, rows):
+    widths = [max(len(str(r[i])) for r in rows + [head]) for i in range(len(head))]
+    print("| " + " | ".join(h.ljust(w) for h, w in zip(head, widths)) + " |")
+    print("|" + "|".join("-" * (w + 2) for w in widths) + "|")
+    for r in rows:
+        print("| " + " | ".join(str(c).ljust(w) for c, w in zip(r, widths)) + " |")
+    sys.stdout.flush()
+
+
+def suite(exe, quick, tmp):
+    """The suite's table (sessions 2 and 3)."""
+    rows = []
 
     def row(name, size, exact_s=None, cps=None, naive_s=None, ratio=None, samp_s=None, err=None, t1=None, t2=None, note=""):
         rows.append([name, size, fmt(exact_s, "s"), fmt(cps), fmt(naive_s, "s"), fmt(ratio, "x") if ratio else "-",
@@ -121,7 +151,7 @@ def main():
     # 1. coin loop: linear with merging, 2^N runs without. Best of three runs
     # (this machine is a VM whose speed varies by up to 1.5x from minute to
     # minute).
-    sizes = [1000, 10000, 100000] if a.quick else [1000, 10000, 100000, 1000000]
+    sizes = [1000, 10000] if quick else [1000, 10000, 100000, 1000000]
     for n in sizes:
         sp = []
         doc, dt, e = best_of(3, lambda: project(exe, coin_file(tmp, n), []), sp)
@@ -131,7 +161,7 @@ def main():
         st = doc["stats"]
         row("coin loop", f"N={n}", st["seconds"], st["transitions"] / max(st["seconds"], 1e-9),
             note=f"{st['configurations']} configs, {st['peak_memory_kb'] // 1024} MiB, {noise(sp)}")
-    for n in ([12, 16] if a.quick else [16, 20]):
+    for n in ([12, 16] if quick else [16, 20]):
         path = coin_file(tmp, n)
         doc, dt, e = project(exe, path, [])
         nd, ndt, ne = project(exe, path, ["--no-merge"])
@@ -145,7 +175,7 @@ def main():
     # 1b. the coin loop counting heads: merging is everything (t+1
     # configurations at time t); double vs --exact, whose weights are
     # C(t,k)/2^t. The exact value must be C(N,N/2)/2^N.
-    for n in ([100, 300] if a.quick else [100, 1000]):
+    for n in ([100, 300] if quick else [100, 1000]):
         path = heads_file(tmp, n)
         sp, spx = [], []
         doc, dt, e = best_of(3, lambda: project(exe, path, []), sp)
@@ -184,7 +214,7 @@ def main():
     # / peak configurations.
     base, _, _ = project(exe, coin_file(tmp, 1), [])
     base_kb = base["stats"]["peak_memory_kb"] if base else 0
-    for n in ([4, 6] if a.quick else [6, 8, 10, 11, 12]):
+    for n in ([4, 6] if quick else [6, 8, 10, 11, 12]):
         sp = []
         doc, dt, e = best_of(3 if n >= 10 else 1, lambda: project(exe, widgets_file(tmp, n), []), sp)
         if e:
@@ -200,7 +230,7 @@ def main():
                  f"{st['peak_memory_kb'] // 1024} MiB, {per:.0f} B/live config"
                  + (f", {noise(sp)}" if n >= 10 else ""))
     # exact with threads: one initial situation per task, 1 vs 2 threads.
-    n = 6 if a.quick else 9
+    n = 6 if quick else 9
     path = widgets_file(tmp, n)
     d1, _, e1 = project(exe, path, ["--threads", "1"])
     d2, _, e2 = project(exe, path, ["--threads", "2"])
@@ -210,11 +240,11 @@ def main():
             d1["stats"]["transitions"] / max(d1["stats"]["seconds"], 1e-9), t1=d1["stats"]["seconds"],
             t2=d2["stats"]["seconds"], err="identical" if same else "DIFFERENT",
             note=f"speed-up {d1['stats']['seconds'] / max(d2['stats']['seconds'], 1e-9):.2f}x")
-    n = 12 if a.quick else 20
+    n = 8 if quick else 20
     path = widgets_file(tmp, n)
     doc, dt, e = project(exe, path, ["--max-configs", "2000000"], timeout=900)
     exact_note = e if e else f"exact {doc['stats']['seconds']:.1f}s"
-    samples = "20000" if a.quick else "100000"
+    samples = "20000" if quick else "100000"
     s1, t1, e1 = project(exe, path, ["--samples", samples, "--seed", "7"])
     s2, t2, e2 = project(exe, path, ["--samples", samples, "--seed", "7", "--threads", "2"])
     if not (e1 or e2):
@@ -246,7 +276,7 @@ def main():
     # 5. belief update over a long run: cost per action flat.
     base = open(os.path.join(HERE, "inspect_long.pg")).read()
     per = []
-    for n in ([100, 1000] if a.quick else [1000, 10000]):
+    for n in ([100, 1000] if quick else [1000, 10000]):
         path = os.path.join(HERE, f".inspect_{n}.pg")
         open(path, "w").write(base.replace("inspections < 1000", f"inspections < {n}"))
         out, dt, e = run(exe, ["run", path, "--main", "longInspect", "--seed", "1", "--truth", "fl=false",
@@ -264,7 +294,7 @@ def main():
     # 6. the cost of exactness: the same run in double and --exact. After k
     # OKs Bel(neg(fl)) = 0.7/(0.7+0.3*0.1^k), so the exact weights grow by a
     # digit per inspection (1,000 digits at the end).
-    n = 300 if a.quick else 1000
+    n = 300 if quick else 1000
     path = os.path.join(HERE, f".inspect_exact_{n}.pg")
     open(path, "w").write(base.replace("inspections < 1000", f"inspections < {n}"))
     times = {}
@@ -285,13 +315,174 @@ def main():
 
     head = ["benchmark", "size", "exact", "transitions/s", "naive", "ratio", "sampling", "error / check", "1 thread",
             "2 threads", "notes"]
-    widths = [max(len(str(r[i])) for r in rows + [head]) for i in range(len(head))]
-    print(f"pgolog benchmarks on {platform.node()} ({os.cpu_count()} cores, {platform.machine()}), "
-          f"{time.strftime('%Y-%m-%d %H:%M')}")
-    print("| " + " | ".join(h.ljust(w) for h, w in zip(head, widths)) + " |")
-    print("|" + "|".join("-" * (w + 2) for w in widths) + "|")
-    for r in rows:
-        print("| " + " | ".join(str(c).ljust(w) for c, w in zip(r, widths)) + " |")
+    print_table(head, rows)
+
+
+def run_baseline(args, timeout=120):
+    """bench/baseline.py with `args`: its JSON document (None and the error
+    on failure)."""
+    out, dt, err = run(PYTHON, [os.path.join(HERE, "baseline.py")] + args, timeout)
+    if err:
+        return None, err
+    return json.loads(out), None
+
+
+def paired(k, fs):
+    """Runs each of the functions fs (returning (seconds, document, error))
+    k times, interleaved, so that the shared machine's slow minutes hit them
+    alike; per function the run with the least seconds, and the worst."""
+    best = [None] * len(fs)
+    worst = [0.0] * len(fs)
+    for _ in range(k):
+        for i, f in enumerate(fs):
+            if f is None or (best[i] is not None and best[i][2]):
+                continue
+            r = f()
+            if r[2]:
+                best[i] = r
+                continue
+            worst[i] = max(worst[i], r[0])
+            if best[i] is None or r[0] < best[i][0]:
+                best[i] = r
+    return best, worst
+
+
+def targets(exe, quick, tmp):
+    """Issue 10's targets: pgolog's --stats seconds against the baseline's
+    (the projection alone in both), per workload, in this one run; every
+    value checked against the hand value, pgolog's against the baseline's,
+    and pgolog's configurations/transitions/merges against those of the
+    node-by-node baseline (the same algorithm counts the same)."""
+    rows = []
+    head = ["workload", "size", "pgolog", "baseline (nodes)", "speed-up", "baseline (fused)", "speed-up", "target",
+            "met", "values", "notes"]
+
+    def row(*cells, note=None):
+        cells = list(cells)
+        if note is not None:
+            cells += [None] * (len(head) - 1 - len(cells)) + [note]
+        rows.append([c if c is not None else "-" for c in cells])
+        print("  " + " | ".join(str(c) for c in rows[-1]), file=sys.stderr)
+
+    def pg(path, extra, timeout=120):
+        def f():
+            doc, dt, e = project(exe, path, extra, timeout)
+            return (doc["stats"]["seconds"] if doc else dt), doc, e
+        return f
+
+    def bl(name, n, extra, timeout=120):
+        def f():
+            doc, e = run_baseline([name, str(n)] + extra, timeout)
+            return (doc["stats"]["seconds"] if doc else 0.0), doc, e
+        return f
+
+    def values(doc):
+        return {q["name"]: q["value"] for q in doc["queries"]} if "queries" in doc and isinstance(
+            doc["queries"], list) else doc["queries"]
+
+    def same_values(a, b, rel=1e-9):
+        va, vb = values(a), values(b)
+        return all(math.isclose(va[q], vb[q], rel_tol=rel) for q in vb)
+
+    def counts(pd, bd):
+        keys = ("configurations", "transitions", "merges")
+        if all(pd["stats"][k] == bd["stats"][k] for k in keys):
+            return f"same counts as pgolog ({pd['stats']['configurations']:,} configs)"
+        return "counts differ: pgolog " + "/".join(str(pd["stats"][k]) for k in keys) + \
+            ", baseline " + "/".join(str(bd["stats"][k]) for k in keys)
+
+    def check(name, n, pd, docs):
+        """'ok' when pgolog and every baseline document give the hand values
+        (and agree with each other), else what is wrong."""
+        hand_doc = {"queries": {q: float(v) for q, v in baseline.hand_values(name, n).items()}}
+        if not baseline.agrees({"queries": values(pd)}, name, n):
+            return "pgolog WRONG"
+        for d in docs:
+            if d is not None and not (baseline.agrees(d, name, n) and same_values(pd, d) and same_values(d, hand_doc)):
+                return "baseline WRONG"
+        return "ok"
+
+    def ratio(a, b):
+        return f"{b / max(a, 1e-9):.2f}x"
+
+    def met(ok):
+        if quick:  # the targets are for the full sizes
+            return "n/a (--quick)"
+        return "yes" if ok else "NO"
+
+    k = 1 if quick else 3
+
+    # coin loop and coin heads: pgolog best of k, fused baseline best of k,
+    # node-by-node baseline best of 2 (1 when quick), interleaved.
+    for name, label, n, make, query_name in (
+            ("coin", "coin loop", 10000 if quick else 1000000, coin_file, "duration"),
+            ("heads", "coin heads", 200 if quick else 2000, heads_file, "half")):
+        path = make(tmp, n)
+        (pr, fr, nr), worst = paired(k, [pg(path, []), bl(name, n, ["--fused"]), bl(name, n, [])])
+        if any(r[2] for r in (pr, fr, nr)):
+            row(label, f"N={n}", note=next(r[2] for r in (pr, fr, nr) if r[2]))
+            continue
+        pd = pr[1]
+        target = 10.0
+        row(label, f"N={n}", fmt(pr[0], "s"), fmt(nr[0], "s"), ratio(pr[0], nr[0]), fmt(fr[0], "s"),
+            ratio(pr[0], fr[0]), f">= {target:.0f}x", met(fr[0] / pr[0] >= target and nr[0] / pr[0] >= target),
+            check(name, n, pd, [nr[1], fr[1]]),
+            f"{counts(pd, nr[1])}; {pd['stats'].get('bytes_per_configuration', '-')} B/live config; "
+            f"pgolog worst of {k} +{100 * (worst[0] / max(pr[0], 1e-9) - 1):.0f}%")
+
+    # widgets exact: pgolog best of k; the baseline with merging and
+    # without (trace enumeration), nodes and fused, once each; pgolog
+    # --no-merge once.
+    n = 6 if quick else 12
+    path = widgets_file(tmp, n)
+    (pr, nr, nn, fr, fn, pn), worst = paired(1, [pg(path, []), bl("widgets", n, []), bl("widgets", n, ["--no-merge"]),
+                                                 bl("widgets", n, ["--fused"]),
+                                                 bl("widgets", n, ["--fused", "--no-merge"]),
+                                                 pg(path, ["--no-merge"])])
+    if k > 1 and not pr[2]:
+        (pr2,), _ = paired(k - 1, [pg(path, [])])
+        if not pr2[2] and pr2[0] < pr[0]:
+            pr = pr2
+    err = next((r[2] for r in (pr, nr, nn, fr, fn, pn) if r[2]), None)
+    if err:
+        row("widgets exact", f"N={n}", note=err)
+    else:
+        pd = pr[1]
+        chk = check("widgets", n, pd, [nr[1], nn[1], fr[1], fn[1]])
+        if chk == "ok" and not baseline.agrees({"queries": values(pn[1])}, "widgets", n):
+            chk = "pgolog --no-merge WRONG"
+        row("widgets exact", f"N={n}", fmt(pr[0], "s"), fmt(nr[0], "s"), ratio(pr[0], nr[0]), fmt(fr[0], "s"),
+            ratio(pr[0], fr[0]), "< 1 s", met(pr[0] < 1.0), chk,
+            f"{counts(pd, nr[1])}, no merges; {pd['stats'].get('bytes_per_configuration', '-')} B/live config")
+        row("widgets vs trace enumeration", f"N={n}", fmt(pr[0], "s"), fmt(nn[0], "s"), ratio(pr[0], nn[0]),
+            fmt(fn[0], "s"), ratio(pr[0], fn[0]), ">= 20x baseline --no-merge",
+            met(nn[0] / pr[0] >= 20 and fn[0] / pr[0] >= 20), chk,
+            f"baselines without merging; pgolog --no-merge {fmt(pn[0], 's')} = {ratio(pr[0], pn[0])}, "
+            f"{counts(pn[1], nn[1])}")
+
+    # start-up: wall time of `pgolog project` on a 5-line program, median.
+    path = os.path.join(HERE, "startup.pg")
+    times = []
+    ok = True
+    for _ in range(5 if quick else 20):
+        out, dt, e = run(exe, ["project", path, "--format", "json", "--exact"])
+        if e:
+            row("start-up", "5 lines", note=e)
+            ok = False
+            break
+        times.append(dt)
+        ok &= query(json.loads(out.splitlines()[0]), "half")["exact"] == "3/8"
+    if times:
+        med = statistics.median(times)
+        row("start-up", "prelude + 5 lines", fmt(med, "s"), None, None, None, None, "< 5 ms", met(med < 0.005),
+            "= 3/8" if ok else "WRONG", f"median of {len(times)} runs of `pgolog project` (wall, nothing subtracted), "
+                                        f"min {min(times) * 1000:.1f} ms, max {max(times) * 1000:.1f} ms")
+
+    print()
+    print("issue 10 targets: pgolog's `--stats` seconds against bench/baseline.py's (the projection alone in both);")
+    ver = subprocess.run([PYTHON, "--version"], capture_output=True, text=True).stdout.strip()
+    print(f"speed-up = baseline / pgolog; 'met' needs the target against both baselines; baseline on {PYTHON} ({ver})")
+    print_table(head, rows)
 
 
 if __name__ == "__main__":
