@@ -327,15 +327,16 @@ def run_baseline(args, timeout=120):
     return json.loads(out), None
 
 
-def paired(k, fs):
+def paired(k, fs, times=None):
     """Runs each of the functions fs (returning (seconds, document, error))
-    k times, interleaved, so that the shared machine's slow minutes hit them
-    alike; per function the run with the least seconds, and the worst."""
+    k times (function i at most times[i] times), interleaved, so that the
+    shared machine's slow minutes hit them alike; per function the run with
+    the least seconds, and the worst."""
     best = [None] * len(fs)
     worst = [0.0] * len(fs)
-    for _ in range(k):
+    for r in range(k):
         for i, f in enumerate(fs):
-            if f is None or (best[i] is not None and best[i][2]):
+            if (best[i] is not None and best[i][2]) or (times and r >= times[i]):
                 continue
             r = f()
             if r[2]:
@@ -413,12 +414,13 @@ def targets(exe, quick, tmp):
     k = 1 if quick else 3
 
     # coin loop and coin heads: pgolog best of k, fused baseline best of k,
-    # node-by-node baseline best of 2 (1 when quick), interleaved.
+    # interleaved; the node-by-node baseline once (coin heads N = 2000 takes
+    # it 30-55 s).
     for name, label, n, make, query_name in (
             ("coin", "coin loop", 10000 if quick else 1000000, coin_file, "duration"),
             ("heads", "coin heads", 200 if quick else 2000, heads_file, "half")):
         path = make(tmp, n)
-        (pr, fr, nr), worst = paired(k, [pg(path, []), bl(name, n, ["--fused"]), bl(name, n, [])])
+        (pr, fr, nr), worst = paired(k, [pg(path, []), bl(name, n, ["--fused"]), bl(name, n, [])], [k, k, 1])
         if any(r[2] for r in (pr, fr, nr)):
             row(label, f"N={n}", note=next(r[2] for r in (pr, fr, nr) if r[2]))
             continue
