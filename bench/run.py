@@ -334,9 +334,9 @@ def paired(k, fs, times=None):
     the least seconds, and the worst."""
     best = [None] * len(fs)
     worst = [0.0] * len(fs)
-    for r in range(k):
+    for rnd in range(k):
         for i, f in enumerate(fs):
-            if (best[i] is not None and best[i][2]) or (times and r >= times[i]):
+            if (best[i] is not None and best[i][2]) or (times and rnd >= times[i]):
                 continue
             r = f()
             if r[2]:
@@ -480,8 +480,15 @@ def targets(exe, quick, tmp):
             "= 3/8" if ok else "WRONG", f"median of {len(times)} runs of `pgolog project` (wall, nothing subtracted), "
                                         f"min {min(times) * 1000:.1f} ms, max {max(times) * 1000:.1f} ms")
 
+    # the baseline's own check against the hand values at small sizes
+    chk = subprocess.run([PYTHON, os.path.join(HERE, "baseline.py"), "--check"], capture_output=True, text=True)
+    lines = chk.stdout.splitlines()
+    self_check = (f"{len(lines)} cases agree with the hand values" if chk.returncode == 0 else
+                  f"FAILED: {sum(1 for x in lines if x.startswith('BAD'))} of {len(lines)} cases")
     print()
-    print("issue 10 targets: pgolog's `--stats` seconds against bench/baseline.py's (the projection alone in both);")
+    print(f"issue 10 targets (load average at the end {' '.join(f'{x:.2f}' for x in os.getloadavg())}; "
+          f"baseline.py --check: {self_check}):")
+    print("pgolog's `--stats` seconds against bench/baseline.py's (the projection alone in both);")
     ver = subprocess.run([PYTHON, "--version"], capture_output=True, text=True).stdout.strip()
     print(f"speed-up = baseline / pgolog; 'met' needs the target against both baselines; baseline on {PYTHON} ({ver})")
     print_table(head, rows)
