@@ -318,6 +318,11 @@ def suite(exe, quick, tmp):
     print_table(head, rows)
 
 
+# `--stats` bytes_per_configuration on main at 74b1e3d, before issue 10's
+# work (bench/README.md, session 4, "Before"): the memory target is half.
+BYTES_BEFORE = {"coin loop": 209, "coin heads": 138, "widgets exact": 208}
+
+
 def run_baseline(args, timeout=120):
     """bench/baseline.py with `args`: its JSON document (None and the error
     on failure)."""
@@ -412,6 +417,7 @@ def targets(exe, quick, tmp):
         return "yes" if ok else "NO"
 
     k = 1 if quick else 3
+    mem = {}  # workload -> bytes_per_configuration
 
     # coin loop and coin heads: pgolog best of k, fused baseline best of k,
     # interleaved; the node-by-node baseline once (coin heads N = 2000 takes
@@ -426,6 +432,8 @@ def targets(exe, quick, tmp):
             continue
         pd = pr[1]
         target = 10.0
+        if "bytes_per_configuration" in pd["stats"]:
+            mem[label] = pd["stats"]["bytes_per_configuration"]
         row(label, f"N={n}", fmt(pr[0], "s"), fmt(nr[0], "s"), ratio(pr[0], nr[0]), fmt(fr[0], "s"),
             ratio(pr[0], fr[0]), f">= {target:.0f}x", met(fr[0] / pr[0] >= target and nr[0] / pr[0] >= target),
             check(name, n, pd, [nr[1], fr[1]]),
@@ -450,6 +458,8 @@ def targets(exe, quick, tmp):
         row("widgets exact", f"N={n}", note=err)
     else:
         pd = pr[1]
+        if "bytes_per_configuration" in pd["stats"]:
+            mem["widgets exact"] = pd["stats"]["bytes_per_configuration"]
         chk = check("widgets", n, pd, [nr[1], nn[1], fr[1], fn[1]])
         if chk == "ok" and not baseline.agrees({"queries": values(pn[1])}, "widgets", n):
             chk = "pgolog --no-merge WRONG"
@@ -461,6 +471,14 @@ def targets(exe, quick, tmp):
             met(nn[0] / pr[0] >= 20 and fn[0] / pr[0] >= 20), chk,
             f"baselines without merging; pgolog --no-merge {fmt(pn[0], 's')} = {ratio(pr[0], pn[0])}, "
             f"{counts(pn[1], nn[1])}")
+
+    # memory: what the exact driver holds per live configuration.
+    if mem:
+        row("bytes per live configuration", "the rows above", None, None, None, None, None,
+            "<= half of " + "/".join(str(BYTES_BEFORE[k]) for k in mem),
+            met(all(2 * v <= BYTES_BEFORE[k] for k, v in mem.items())), "-",
+            ", ".join(f"{k} {v}" for k, v in mem.items()) +
+            " (`--stats` bytes_per_configuration, beyond interned states and programs); before: 74b1e3d")
 
     # start-up: wall time of `pgolog project` on a 5-line program, median.
     path = os.path.join(HERE, "startup.pg")
