@@ -197,8 +197,9 @@ def suite(exe, quick, tmp):
     sr = os.path.join(ROOT, "programs", "shipreject.pg")
     doc, dt, e = project(exe, sr, ["--main", "savePaint"])
     nd, ndt, ne = project(exe, sr, ["--main", "savePaint", "--no-merge"])
-    sd, sdt, se = project(exe, sr, ["--main", "savePaint", "--samples", "20000", "--seed", "1"])
-    sd2, sdt2, se2 = project(exe, sr, ["--main", "savePaint", "--samples", "20000", "--seed", "1", "--threads", "2"])
+    few = "2000" if quick else "20000"  # samples of the closed loops
+    sd, sdt, se = project(exe, sr, ["--main", "savePaint", "--samples", few, "--seed", "1"])
+    sd2, sdt2, se2 = project(exe, sr, ["--main", "savePaint", "--samples", few, "--seed", "1", "--threads", "2"])
     if not (e or ne or se or se2):
         s = doc["stats"]["seconds"]
         est = query(sd, "inspectionsMade")["value"]
@@ -244,7 +245,7 @@ def suite(exe, quick, tmp):
     path = widgets_file(tmp, n)
     doc, dt, e = project(exe, path, ["--max-configs", "2000000"], timeout=900)
     exact_note = e if e else f"exact {doc['stats']['seconds']:.1f}s"
-    samples = "20000" if quick else "100000"
+    samples = "5000" if quick else "100000"
     s1, t1, e1 = project(exe, path, ["--samples", samples, "--seed", "7"])
     s2, t2, e2 = project(exe, path, ["--samples", samples, "--seed", "7", "--threads", "2"])
     if not (e1 or e2):
@@ -261,8 +262,8 @@ def suite(exe, quick, tmp):
     # 4. tiger over 100 steps (closed loop, horizon 100).
     tg = os.path.join(ROOT, "programs", "tiger.pg")
     doc, dt, e = project(exe, tg, ["--horizon", "100"])
-    sd, sdt, se = project(exe, tg, ["--samples", "20000", "--seed", "3"])
-    sd2, sdt2, se2 = project(exe, tg, ["--samples", "20000", "--seed", "3", "--threads", "2"])
+    sd, sdt, se = project(exe, tg, ["--samples", few, "--seed", "3"])
+    sd2, sdt2, se2 = project(exe, tg, ["--samples", few, "--seed", "3", "--threads", "2"])
     if not (e or se or se2):
         s = doc["stats"]["seconds"]
         v = query(sd, "eaten")["value"]
