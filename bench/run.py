@@ -423,9 +423,8 @@ def targets(exe, quick, tmp):
     # coin loop and coin heads: pgolog best of k, fused baseline best of k,
     # interleaved; the node-by-node baseline once (coin heads N = 2000 takes
     # it 30-55 s).
-    for name, label, n, make, query_name in (
-            ("coin", "coin loop", 10000 if quick else 1000000, coin_file, "duration"),
-            ("heads", "coin heads", 200 if quick else 2000, heads_file, "half")):
+    for name, label, n, make in (("coin", "coin loop", 10000 if quick else 1000000, coin_file),
+                                 ("heads", "coin heads", 200 if quick else 2000, heads_file)):
         path = make(tmp, n)
         (pr, fr, nr), worst = paired(k, [pg(path, []), bl(name, n, ["--fused"]), bl(name, n, [])], [k, k, 1])
         if any(r[2] for r in (pr, fr, nr)):
@@ -466,7 +465,8 @@ def targets(exe, quick, tmp):
             chk = "pgolog --no-merge WRONG"
         row("widgets exact", f"N={n}", fmt(pr[0], "s"), fmt(nr[0], "s"), ratio(pr[0], nr[0]), fmt(fr[0], "s"),
             ratio(pr[0], fr[0]), "< 1 s", met(pr[0] < 1.0), chk,
-            f"{counts(pd, nr[1])}, no merges; {pd['stats'].get('bytes_per_configuration', '-')} B/live config")
+            f"{counts(pd, nr[1])}, {pd['stats']['merges']} merges; "
+            f"{pd['stats'].get('bytes_per_configuration', '-')} B/live config")
         row("widgets vs trace enumeration", f"N={n}", fmt(pr[0], "s"), fmt(nn[0], "s"), ratio(pr[0], nn[0]),
             fmt(fn[0], "s"), ratio(pr[0], fn[0]), ">= 20x baseline --no-merge",
             met(nn[0] / pr[0] >= 20 and fn[0] / pr[0] >= 20), chk,
@@ -476,8 +476,8 @@ def targets(exe, quick, tmp):
     # memory: what the exact driver holds per live configuration.
     if mem:
         row("bytes per live configuration", "the rows above", None, None, None, None, None,
-            "<= half of " + "/".join(str(BYTES_BEFORE[k]) for k in mem),
-            met(all(2 * v <= BYTES_BEFORE[k] for k, v in mem.items())), "-",
+            "<= half of " + "/".join(str(BYTES_BEFORE[w]) for w in mem),
+            met(all(2 * v <= BYTES_BEFORE[w] for w, v in mem.items())), "-",
             ", ".join(f"{k} {v}" for k, v in mem.items()) +
             " (`--stats` bytes_per_configuration, beyond interned states and programs); before: 74b1e3d")
 
@@ -486,13 +486,13 @@ def targets(exe, quick, tmp):
     times = []
     ok = True
     for _ in range(5 if quick else 20):
-        out, dt, e = run(exe, ["project", path, "--format", "json", "--exact"])
+        out, dt, e = run(exe, ["project", path, "--format", "json"])
         if e:
             row("start-up", "5 lines", note=e)
             ok = False
             break
         times.append(dt)
-        ok &= query(json.loads(out.splitlines()[0]), "half")["exact"] == "3/8"
+        ok &= query(json.loads(out.splitlines()[0]), "half")["value"] == 0.375  # 3/8, exact in binary
     if times:
         med = statistics.median(times)
         row("start-up", "prelude + 5 lines", fmt(med, "s"), None, None, None, None, "< 5 ms", met(med < 0.005),
