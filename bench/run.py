@@ -324,10 +324,17 @@ def suite(exe, quick, tmp):
 BYTES_BEFORE = {"coin loop": 209, "coin heads": 138, "widgets exact": 208}
 
 
+# No baseline run lasts longer than this (seconds): the machine is shared.
+BASELINE_TIMEOUT = float(os.environ.get("PGOLOG_BENCH_BASELINE_TIMEOUT", "60"))
+
+
 def run_baseline(args, timeout=120):
     """bench/baseline.py with `args`: its JSON document (None and the error
     on failure)."""
-    out, dt, err = run(PYTHON, [os.path.join(HERE, "baseline.py")] + args, timeout)
+    try:
+        out, dt, err = run(PYTHON, [os.path.join(HERE, "baseline.py")] + args, timeout)
+    except subprocess.TimeoutExpired:
+        return None, f"timeout {timeout}s"
     if err:
         return None, err
     return json.loads(out), None
@@ -377,11 +384,16 @@ def targets(exe, quick, tmp):
             return (doc["stats"]["seconds"] if doc else dt), doc, e
         return f
 
-    def bl(name, n, extra, timeout=120):
+    def bl(name, n, extra, timeout=BASELINE_TIMEOUT):
+        """A baseline run; stopped after `timeout` seconds (the machine is
+        shared: no benchmark runs longer than a minute)."""
         def f():
             doc, e = run_baseline([name, str(n)] + extra, timeout)
-            return (doc["stats"]["seconds"] if doc else 0.0), doc, e
+            return (doc["stats"]["seconds"] if doc else float(timeout)), doc, e
         return f
+
+    def timed_out(r):
+        return r[2] is not None and r[2].startswith("timeout")
 
     def values(doc):
         return {q["name"]: q["value"] for q in doc["queries"]} if "queries" in doc and isinstance(
@@ -427,17 +439,20 @@ def targets(exe, quick, tmp):
                                  ("heads", "coin heads", 200 if quick else 2000, heads_file)):
         path = make(tmp, n)
         (pr, fr, nr), worst = paired(k, [pg(path, []), bl(name, n, ["--fused"]), bl(name, n, [])], [k, k, 1])
-        if any(r[2] for r in (pr, fr, nr)):
+        if any(r[2] for r in (pr, fr)) or (nr[2] and not timed_out(nr)):
             row(label, f"N={n}", note=next(r[2] for r in (pr, fr, nr) if r[2]))
             continue
         pd = pr[1]
         target = 10.0
         if "bytes_per_configuration" in pd["stats"]:
             mem[label] = pd["stats"]["bytes_per_configuration"]
-        row(label, f"N={n}", fmt(pr[0], "s"), fmt(nr[0], "s"), ratio(pr[0], nr[0]), fmt(fr[0], "s"),
+        slow = timed_out(nr)  # then the node-by-node baseline took longer than nr[0]
+        row(label, f"N={n}", fmt(pr[0], "s"),
+            ("> " if slow else "") + fmt(nr[0], "s"), ("> " if slow else "") + ratio(pr[0], nr[0]), fmt(fr[0], "s"),
             ratio(pr[0], fr[0]), f">= {target:.0f}x", met(fr[0] / pr[0] >= target and nr[0] / pr[0] >= target),
             check(name, n, pd, [nr[1], fr[1]]),
-            f"{counts(pd, nr[1])}; {pd['stats'].get('bytes_per_configuration', '-')} B/live config; "
+            f"{'nodes baseline stopped at ' + nr[2] if slow else counts(pd, nr[1])}; "
+            f"{pd['stats'].get('bytes_per_configuration', '-')} B/live config; "
             f"pgolog worst of {k} +{100 * (worst[0] / max(pr[0], 1e-9) - 1):.0f}%")
 
     # widgets exact: pgolog best of k; the baseline with merging and
