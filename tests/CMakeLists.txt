@@ -1,7 +1,11 @@
 # Unit tests (Catch2 v2) and golden tests (whole .pg programs).
 file(GLOB_RECURSE PGOLOG_UNIT_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
-# The REPL's pure display helpers are tested too (the rest of cli/ is tested whole).
-add_executable(unit_tests ${PGOLOG_UNIT_SRC} ${CMAKE_SOURCE_DIR}/interpreter/cli/repl_display.cpp)
+# The REPL's pure parts are tested too (the rest of cli/ is tested whole):
+# display, clause bookkeeping, model changes, history, project(P, Options).
+set(PGOLOG_REPL_PURE_SRC display clauses model_change history project_options)
+list(TRANSFORM PGOLOG_REPL_PURE_SRC PREPEND ${CMAKE_SOURCE_DIR}/interpreter/cli/repl_)
+list(TRANSFORM PGOLOG_REPL_PURE_SRC APPEND .cpp)
+add_executable(unit_tests ${PGOLOG_UNIT_SRC} ${PGOLOG_REPL_PURE_SRC})
 target_link_libraries(unit_tests PRIVATE pgolog_core Catch2::Catch2)
 include(Catch)
 # catch_discover_tests flattens list-valued properties (LABELS "fast;unit"

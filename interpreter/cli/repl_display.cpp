@@ -1,5 +1,7 @@
 #include "cli/repl_display.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <map>
 
@@ -66,6 +68,26 @@ std::vector<std::string> distinct_cuts(const std::vector<std::string>& full, siz
     for (size_t r : rows) out[r] = cut(full[r], n);
   }
   return out;
+}
+
+std::vector<std::string> table_lines(const std::vector<std::vector<std::string>>& rows) {
+  std::vector<size_t> width;
+  for (auto& r : rows)
+    for (size_t c = 0; c + 1 < r.size(); ++c) {
+      if (width.size() <= c) width.resize(c + 1, 0);
+      width[c] = std::max(width[c], r[c].size());
+    }
+  std::vector<std::string> lines;
+  for (auto& r : rows) {
+    std::string line = " ";
+    for (size_t c = 0; c < r.size(); ++c) {
+      line += " ";
+      line += c + 1 < r.size() ? fmt::format("{:<{}}", r[c], width[c]) : r[c];
+      if (c + 1 < r.size()) line += " ";
+    }
+    lines.push_back(line);
+  }
+  return lines;
 }
 
 }  // namespace pg::cli::repl

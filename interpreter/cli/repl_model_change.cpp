@@ -1,6 +1,9 @@
 #include "cli/repl_model_change.hpp"
 
+#include <optional>
 #include <set>
+
+#include "cli/repl_clauses.hpp"
 
 namespace pg::cli::repl {
 
@@ -34,27 +37,33 @@ std::set<uint64_t> model_procs(const domain::Domain& d) {
 }  // namespace
 
 std::string model_change(const domain::Domain& before, const domain::Domain& after, const SynTerm& c) {
-  const std::string& k = c.name;
-  if (k == "query" || k == "observable") return "";
-  if (k == "proc" && !c.args.empty()) {
-    const SynTerm& h = c.args[0];
-    uint32_t n = h.kind == SynKind::Compound ? static_cast<uint32_t>(h.args.size()) : 0;
-    std::string text = "procedure '" + h.name + "/" + std::to_string(n) + "'";
-    uint64_t s = domain::sig(ast::sym(h.name), n);
-    if (model_procs(before).count(s) || model_procs(after).count(s)) return text + " is part of the process models";
-    return "";
+  std::optional<ClauseKind> k = clause_kind(c);
+  if (!k) return "'" + c.name + "' changes the model";  // a clause only files have (param/2)
+  const SynTerm& a = c.args[0];
+  switch (*k) {
+    case ClauseKind::Query:
+    case ClauseKind::Observable:
+      return "";
+    case ClauseKind::Proc: {
+      uint32_t n = a.kind == SynKind::Compound ? static_cast<uint32_t>(a.args.size()) : 0;
+      uint64_t s = domain::sig(ast::sym(a.name), n);
+      if (model_procs(before).count(s) || model_procs(after).count(s))
+        return "procedure '" + head_sig(a) + "' is part of the process models";
+      return "";
+    }
+    case ClauseKind::Fluent:
+    case ClauseKind::Action:
+      return c.name + " '" + (a.kind == SynKind::Compound || a.kind == SynKind::Atom ? head_sig(a) : a.name) +
+             "' changes the model";
+    case ClauseKind::Poss: return "a precondition changes the model";
+    case ClauseKind::Initially:
+    case ClauseKind::InitialBelief:
+      return "the initial belief changes";
+    case ClauseKind::Process: return "process '" + a.name + "' changes the process models";
+    case ClauseKind::Domain: return "domain '" + a.name + "' changes the model";
+    case ClauseKind::Include: return "an included file may change the model";
   }
-  if (c.kind == SynKind::Compound && !c.args.empty()) {
-    const SynTerm& a = c.args[0];
-    std::string what = a.kind == SynKind::Compound ? a.name + "/" + std::to_string(a.args.size()) : a.name;
-    if (k == "fluent" || k == "action") return k + " '" + (a.kind == SynKind::Atom ? a.name + "/0" : what) + "' changes the model";
-    if (k == "poss") return "a precondition changes the model";
-    if (k == "initially" || k == "initial_belief") return "the initial belief changes";
-    if (k == "process") return "process '" + a.name + "' changes the process models";
-    if (k == "domain") return "domain '" + a.name + "' changes the model";
-    if (k == "include") return "an included file may change the model";
-  }
-  return "'" + k + "' changes the model";
+  return "";
 }
 
 std::string model_change(const domain::Domain& before, const domain::Domain& after,

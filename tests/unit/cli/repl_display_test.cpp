@@ -47,3 +47,24 @@ TEST_CASE("distinct_cuts: a text that is a prefix of another, and three texts", 
   CHECK(shown.size() == in.size());
   CHECK(out[0] == common);  // short enough to show whole at the group's cut
 }
+
+TEST_CASE("compact: max 0 keeps everything; a text of exactly max code points is whole", "[cli]") {
+  std::string s(100, 'a');
+  CHECK(compact(s, 0) == s);
+  CHECK(compact("abcd", 4) == "abcd");
+  CHECK(compact("abcde", 4) == "abc…");  // 3 code points and the ellipsis: 4 in all
+}
+
+TEST_CASE("table_lines pads every column but the last to its widest cell", "[cli]") {
+  // Widths by hand: column 0 = max(6, 3, 3) = 6 ("weight"), column 1 = max(5, 4, 5) = 5
+  // ("tiger"); each column is preceded by two spaces.
+  std::vector<std::vector<std::string>> rows{
+      {"weight", "tiger", "process model"}, {"0.5", "left", "kernelProc"}, {"0.5", "right", "[a,kernelProc]"}};
+  std::vector<std::string> lines = pg::cli::repl::table_lines(rows);
+  REQUIRE(lines.size() == 3);
+  CHECK(lines[0] == "  weight  tiger  process model");
+  CHECK(lines[1] == "  0.5     left   kernelProc");
+  CHECK(lines[2] == "  0.5     right  [a,kernelProc]");
+  // One column: nothing padded.
+  CHECK(pg::cli::repl::table_lines({{"weight"}, {"1"}}) == std::vector<std::string>{"  weight", "  1"});
+}
