@@ -1,6 +1,7 @@
 // pgolog repl [FILE...]: an interactive session on a domain's beliefs
-// (CLI.md, REPL section; docs/repl.md). The session logic is in
-// repl_session.cpp, the terminal in repl_terminal.cpp.
+// (CLI.md, REPL section; docs/repl.md). The session is in repl_session.hpp
+// (its commands in repl_commands.hpp, its model in repl_model.hpp), the
+// terminal in repl_terminal.hpp.
 #include <unistd.h>
 
 #include <cstdlib>
@@ -73,6 +74,13 @@ int cmd_repl(const std::vector<std::string>& args) {
   int status = kOk;
   std::string buf;
   syntax::InputScanner scanner;  // completeness of buf, line by line (linear)
+  // Hands the complete input in buf to the session, and starts a new one.
+  auto submit = [&]() {
+    reader.add_history(history_entry(buf));
+    if (!session.handle(buf)) status = kFail;
+    buf.clear();
+    scanner.clear();
+  };
   for (;;) {
     std::string line;
     auto st = reader.read(buf.empty() ? "pgolog> " : "   ...> ", line);
@@ -86,10 +94,7 @@ int cmd_repl(const std::vector<std::string>& args) {
       // so the error points at the byte and nothing waits for more lines.
       buf += line;
       buf += '\n';
-      reader.add_history(history_entry(buf));
-      if (!session.handle(buf)) status = kFail;
-      buf.clear();
-      scanner.clear();
+      submit();
       continue;
     }
     if (st == repl::LineReader::Status::Eof) {
@@ -113,10 +118,7 @@ int cmd_repl(const std::vector<std::string>& args) {
     scanner.add(line);
     scanner.add("\n");
     if (!scanner.complete()) continue;
-    reader.add_history(history_entry(buf));
-    if (!session.handle(buf)) status = kFail;
-    buf.clear();
-    scanner.clear();
+    submit();
     reader.set_completions(session.completion_names());
   }
   std::cout.flush();

@@ -105,6 +105,12 @@ struct Ops {
     }
   }
 
+  // Action a ground in the belief advanced to now (`adv`: that belief).
+  static T ground_now(Context& cx, T a, belief::Belief<W>& adv) {
+    adv = updater<W>(cx).advance(current<W>(cx), cx.st.now);
+    return cx.st.model->e->ground_action(a, adv->entries[0].s);
+  }
+
   static bool bel(Context& cx, const SynTerm& arg) {
     const domain::Domain& d = *cx.st.model->d;
     T f;
@@ -142,9 +148,8 @@ struct Ops {
       cx.out.error(arg.loc, "the clock is advanced with time(T), not do(tUpdate(T))");
       return false;
     }
-    auto& u = updater<W>(cx);
-    belief::Belief<W> adv = u.advance(current<W>(cx), cx.st.now);
-    T g = e.ground_action(a, adv->entries[0].s);
+    belief::Belief<W> adv;
+    T g = ground_now(cx, a, adv);
     size_t bad = 0;
     for (auto& en : adv->entries)
       if (!e.poss(g, en.s)) ++bad;
@@ -153,24 +158,22 @@ struct Ops {
                                    ast::show(g), bad, configurations(adv->entries.size()), cx.st.now.to_string()));
       return false;
     }
-    belief::Belief<W> nb = u.act(current<W>(cx), g, cx.st.now);
+    belief::Belief<W> nb = updater<W>(cx).act(current<W>(cx), g, cx.st.now);
     record(cx, nb, Event{false, g, cx.st.now}, "controller",
            fmt::format("did {} at t={} ({})", ast::show(g), cx.st.now.to_string(), configurations(nb->entries.size())));
     return true;
   }
 
   static bool observe(Context& cx, const SynTerm& arg) {
-    semantics::Engine& e = *cx.st.model->e;
     T x;
     if (!program(cx, arg, false, x)) return false;
     if (x->op != Op::Reply) {
       cx.out.error(arg.loc, "observe(X) needs a sensor reply reply(Id, V), got '" + ast::show(x) + "'");
       return false;
     }
-    auto& u = updater<W>(cx);
-    belief::Belief<W> adv = u.advance(current<W>(cx), cx.st.now);
-    T g = e.ground_action(x, adv->entries[0].s);
-    auto nb = u.observe(current<W>(cx), g, cx.st.now);
+    belief::Belief<W> adv;
+    T g = ground_now(cx, x, adv);
+    auto nb = updater<W>(cx).observe(current<W>(cx), g, cx.st.now);
     if (!nb) {
       cx.out.error(arg.loc, fmt::format("the observation '{}' has probability 0 at t={}: no configuration of the belief "
                                    "is about to execute it (the belief is unchanged)",

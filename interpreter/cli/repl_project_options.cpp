@@ -17,12 +17,18 @@ bool bad(support::Diagnostics& diags, support::Loc loc, const std::string& msg) 
   return false;
 }
 
-bool read_horizon(const domain::Domain& d, semantics::Engine& e, semantics::State s, const support::Num& now,
-                  const SynTerm& arg, ProjectOptions& out, support::Diagnostics& diags) {
+// Checks and lowers expression `arg`; null when that adds errors to `diags`.
+ast::T lowered(const domain::Domain& d, const SynTerm& arg, support::Diagnostics& diags) {
   size_t before = diags.error_count();
   check::check_expression(d, arg, diags);
   ast::T t = domain::lower(arg, diags);
-  if (diags.error_count() != before) return false;
+  return diags.error_count() == before ? t : nullptr;
+}
+
+bool read_horizon(const domain::Domain& d, semantics::Engine& e, semantics::State s, const support::Num& now,
+                  const SynTerm& arg, ProjectOptions& out, support::Diagnostics& diags) {
+  ast::T t = lowered(d, arg, diags);
+  if (!t) return false;
   ast::T v = e.value(t, s);
   if (!v->is_num()) return bad(diags, arg.loc, "horizon(T) needs a time, got '" + ast::show(v) + "'");
   if (v->num < now)
@@ -50,10 +56,8 @@ bool read_query(const domain::Domain& d, const SynTerm& arg, ProjectOptions& out
   if (arg.kind == SynKind::Atom && !arg.quoted && arg.name != "true" && arg.name != "false" &&
       !d.fluent(ast::sym(arg.name), 0))
     return bad(diags, arg.loc, "query(F): '" + arg.name + "' is neither a query/2 name nor a fluent");
-  size_t before = diags.error_count();
-  check::check_expression(d, arg, diags);
-  ast::T t = domain::lower(arg, diags);
-  if (diags.error_count() != before) return false;
+  ast::T t = lowered(d, arg, diags);
+  if (!t) return false;
   out.queries.push_back({ast::show(t), t});
   return true;
 }
