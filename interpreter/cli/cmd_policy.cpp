@@ -57,12 +57,7 @@ int cmd_policy(const std::vector<std::string>& args) {
   if (vm.count("watch"))
     for (auto& w : vm["watch"].as<std::vector<std::string>>()) {
       ast::T t;
-      if (!parse_cli_term("watch", w, d, t, diags)) continue;
-      if (!check::is_formula(d, t)) {
-        diags.error(ast::loc_of(t), "--watch needs a formula (its belief is printed), but '" + w + "' is not one");
-        continue;
-      }
-      watch.push_back({w, t});
+      if (parse_cli_term("watch", w, d, t, diags)) watch.push_back({w, t});  // a formula (check::check_watch)
     }
   if (diags.has_errors()) {
     print_diags(diags);

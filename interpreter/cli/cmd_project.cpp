@@ -207,7 +207,7 @@ int cmd_project(const std::vector<std::string>& args) {
       }
       support::Diagnostics ds;
       // GOLOG_rp restrictions apply when the plan appeals to beliefs (closed loop).
-      if (!load_and_check(file, main, check::CheckOptions::Rp::Belief, *l.d, ds)) return kFail;
+      if (!load_and_check(file, main, check::CheckOptions::Rp::Belief, *l.d, ds, lim.max_steps.has_value())) return kFail;
       const domain::Domain& d = *l.d;
       if (vm.count("query")) {
         for (auto& qtext : vm["query"].as<std::vector<std::string>>()) {

@@ -18,25 +18,6 @@ namespace pg::cli {
 
 namespace {
 
-// Splits "a=1,b=f(x,y)" at top-level commas.
-std::vector<std::string> split_top(const std::string& s) {
-  std::vector<std::string> out;
-  int depth = 0;
-  std::string cur;
-  for (char c : s) {
-    if (c == '(' || c == '[') ++depth;
-    if (c == ')' || c == ']') --depth;
-    if (c == ',' && depth == 0) {
-      out.push_back(cur);
-      cur.clear();
-    } else {
-      cur += c;
-    }
-  }
-  if (!cur.empty()) out.push_back(cur);
-  return out;
-}
-
 // The exit code of a finished run (its end event already printed): 1 after
 // an error (reported as a diagnostic), 128 + the signal after SIGINT/SIGTERM.
 template <class W>
@@ -187,29 +168,19 @@ int cmd_run(const std::vector<std::string>& args) {
   support::set_exact_arithmetic(vm.count("exact") > 0);
   domain::Domain d;
   support::Diagnostics diags;
-  if (!load_and_check(file, main, check::CheckOptions::Rp::On, d, diags)) return kFail;
+  if (!load_and_check(file, main, check::CheckOptions::Rp::On, d, diags, ro.max_steps.has_value())) return kFail;
   if (vm.count("watch"))
     for (auto& w : vm["watch"].as<std::vector<std::string>>()) {
       ast::T t;
-      if (!parse_cli_term("watch", w, d, t, diags)) continue;
-      if (!check::is_formula(d, t)) {
-        diags.error(ast::loc_of(t), "--watch needs a formula (its belief is printed), but '" + w + "' is not one");
-        continue;
-      }
-      ro.watch.push_back({w, t});
+      if (parse_cli_term("watch", w, d, t, diags)) ro.watch.push_back({w, t});  // a formula (check::check_watch)
     }
   std::vector<std::pair<ast::T, ast::T>> truth;
   semantics::Engine e(d);
   if (vm.count("truth") && !diags.has_errors()) {
     semantics::State s0 = semantics::make_state(d, support::Num(0), {});
-    for (auto& part : split_top(vm["truth"].as<std::string>())) {
-      ast::T t;
-      if (!parse_cli_term("truth", part, d, t, diags)) continue;
-      if (t->op != ast::Op::Eq || !(t->arg(0)->is_atom() || t->arg(0)->is_compound()) ||
-          !d.fluent(t->arg(0)->name, t->arg(0)->arity)) {
-        diags.error(ast::loc_of(t), "--truth expects fluent=value pairs separated by commas, e.g. 'fl=true,pa=false'");
-        continue;
-      }
+    std::vector<ast::T> pairs;  // fluent = value, checked (check::check_truth)
+    parse_cli_parts("truth", vm["truth"].as<std::string>(), d, pairs, diags);
+    for (ast::T t : pairs) {
       try {
         ast::T key = t->arg(0)->is_atom() ? t->arg(0) : ast::compound(t->arg(0)->name, [&] {
           std::vector<ast::T> a;

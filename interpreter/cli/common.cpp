@@ -37,7 +37,7 @@ bool load_domain(const std::vector<std::string>& files, domain::Domain& d, suppo
 }
 
 bool load_and_check(const std::string& file, const std::string& main, check::CheckOptions::Rp rp, domain::Domain& d,
-                    support::Diagnostics& diags) {
+                    support::Diagnostics& diags, bool loops_cut) {
   if (!load_domain({file}, d, diags)) {
     print_diags(diags);
     return false;
@@ -46,24 +46,90 @@ bool load_and_check(const std::string& file, const std::string& main, check::Che
   co.main = main;
   co.require_main = true;
   co.rp = rp;
+  co.loops = loops_cut ? check::CheckOptions::Loops::Off : check::CheckOptions::Loops::FromMain;
   check::check_domain(d, diags, co);
   return true;
 }
 
-bool parse_cli_term(const std::string& what, const std::string& text, const domain::Domain& d, ast::T& out,
+namespace {
+
+// The parts of "a=1,b=f(x,y)" between top-level commas: (offset, length).
+std::vector<std::pair<size_t, size_t>> split_top(const std::string& s) {
+  std::vector<std::pair<size_t, size_t>> out;
+  int depth = 0;
+  size_t begin = 0;
+  for (size_t i = 0; i <= s.size(); ++i) {
+    if (i < s.size() && (s[i] == '(' || s[i] == '[')) ++depth;
+    if (i < s.size() && (s[i] == ')' || s[i] == ']')) --depth;
+    if (i == s.size() || (s[i] == ',' && depth == 0)) {
+      if (i > begin) out.push_back({begin, i - begin});
+      begin = i + 1;
+    }
+  }
+  return out;
+}
+
+// Points the locations of `t` in source `from` at source `to` (same columns).
+void relocate(syntax::SynTerm& t, uint32_t from, uint32_t to) {
+  if (t.loc.file == from) t.loc.file = to;
+  for (auto& a : t.args) relocate(a, from, to);
+}
+
+// Parses one term of source `id`; when `shown` is set, the term and any
+// parse error are located in source `shown` instead (the whole option,
+// of which `id` holds one part at the same columns).
+bool parse_located(uint32_t id, uint32_t shown, syntax::SynTerm& t, support::Diagnostics& diags) {
+  support::Diagnostics parse;
+  bool ok = syntax::parse_term(id, t, parse);
+  for (auto d : parse.all()) {
+    if (shown && d.loc.file == id) d.loc.file = shown;
+    diags.add(d.severity, d.loc, d.message);
+  }
+  if (ok && shown) relocate(t, id, shown);
+  return ok;
+}
+
+// Checks and lowers a parsed command-line term (see parse_cli_term).
+bool check_cli_term(const std::string& what, syntax::SynTerm& t, const domain::Domain& d, ast::T& out,
                     support::Diagnostics& diags, bool as_program) {
-  uint32_t id = support::sources().add("<" + what + ">", "", text);
-  syntax::SynTerm t;
   size_t before = diags.error_count();
-  if (!syntax::parse_term(id, t, diags)) return false;
   domain::substitute_params(d, t);
   if (as_program)
     check::check_program_term(d, t, false, diags);
   else if (what == "query")
     check::check_query(d, t, diags);
+  else if (what == "watch")
+    check::check_watch(d, t, diags);
+  else if (what == "truth")
+    check::check_truth(d, t, diags);
   else
     check::check_expression(d, t, diags);
   out = domain::lower(t, diags);
+  return diags.error_count() == before;
+}
+
+}  // namespace
+
+bool parse_cli_term(const std::string& what, const std::string& text, const domain::Domain& d, ast::T& out,
+                    support::Diagnostics& diags, bool as_program) {
+  uint32_t id = support::sources().add("<" + what + ">", "", text);
+  syntax::SynTerm t;
+  if (!parse_located(id, 0, t, diags)) return false;
+  return check_cli_term(what, t, d, out, diags, as_program);
+}
+
+bool parse_cli_parts(const std::string& what, const std::string& text, const domain::Domain& d,
+                     std::vector<ast::T>& out, support::Diagnostics& diags) {
+  uint32_t shown = support::sources().add("<" + what + ">", "", text);
+  size_t before = diags.error_count();
+  for (auto [off, len] : split_top(text)) {
+    // The part alone at its columns (the rest blanked), located in the whole text.
+    std::string part = std::string(off, ' ') + text.substr(off, len) + std::string(text.size() - off - len, ' ');
+    uint32_t id = support::sources().add("<" + what + ">", "", part);
+    syntax::SynTerm t;
+    ast::T lowered;
+    if (parse_located(id, shown, t, diags) && check_cli_term(what, t, d, lowered, diags, false)) out.push_back(lowered);
+  }
   return diags.error_count() == before;
 }
 

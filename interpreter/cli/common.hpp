@@ -29,12 +29,20 @@ std::string quote_number(const std::string& text);
 bool load_domain(const std::vector<std::string>& files, domain::Domain& d, support::Diagnostics& diags);
 // Loads `file` and checks it with `main` as the entry procedure (required).
 // Returns false when loading failed (diagnostics printed); check problems are
-// left in `diags` for the caller to add to and print.
+// left in `diags` for the caller to add to and print. `loops_cut`: runs are
+// cut after N steps (no warnings for loops that never wait).
 bool load_and_check(const std::string& file, const std::string& main, check::CheckOptions::Rp rp, domain::Domain& d,
-                    support::Diagnostics& diags);
-// Parses a formula/expression given on the command line (named `what`).
+                    support::Diagnostics& diags, bool loops_cut = false);
+// Parses a formula/expression given on the command line (named `what`:
+// query, watch and truth get their option's checks, check/checker.hpp).
 bool parse_cli_term(const std::string& what, const std::string& text, const domain::Domain& d, ast::T& out,
                     support::Diagnostics& diags, bool as_program = false);
+// Parses the comma-separated parts of an option's text ('fl=true,pa=false',
+// commas inside brackets do not count) like parse_cli_term, each located in
+// the whole text; `out` receives the parts that parsed and checked. False
+// when any part had an error.
+bool parse_cli_parts(const std::string& what, const std::string& text, const domain::Domain& d,
+                     std::vector<ast::T>& out, support::Diagnostics& diags);
 // Prints a runtime error as a diagnostic.
 void print_runtime_error(const semantics::RuntimeError& e);
 

@@ -1,5 +1,7 @@
 #include "domain/domain.hpp"
 
+#include "domain/clause_kinds.hpp"
+
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -194,7 +196,13 @@ struct Loader {
       bad("a clause must be a declaration such as proc(Name, Body), not '" + ast::show(t) + "'");
       return;
     }
-    if (f == "domain" && n == 2) {
+    auto kind = clause_kind(f, n);
+    if (!kind) {
+      bad("unknown clause '" + sig_text(t->name, n) + "': expected " + clause_kind_list());
+      return;
+    }
+    switch (*kind) {
+    case ClauseKind::Domain: {
       T name = t->arg(0);
       std::vector<T> elems;
       if (!name->is_atom() || !ast::list_elems(t->arg(1), elems)) {
@@ -206,7 +214,9 @@ struct Loader {
       }
       d.domains[name->name] = elems;
       d.domain_locs[name->name] = loc;
-    } else if (f == "fluent" && (n == 1 || n == 2)) {
+      break;
+    }
+    case ClauseKind::Fluent: {
       T head = t->arg(0);
       if (!(head->is_atom() || head->is_compound()) || head->op == Op::Cons) {
         bad("fluent/1 expects a fluent name or name(Domain, ...)");
@@ -236,9 +246,13 @@ struct Loader {
         fd.observable = it->second.observable;
       }
       d.fluents[k] = fd;
-    } else if (f == "observable" && n == 1) {
+      break;
+    }
+    case ClauseKind::Observable: {
       d.observable_decls.push_back({t->arg(0), loc});
-    } else if (f == "action" && (n == 1 || n == 2)) {
+      break;
+    }
+    case ClauseKind::Action: {
       T head = t->arg(0);
       if (!(head->is_atom() || head->is_compound()) || head->op == Op::Cons) {
         bad("action/1 expects an action name or name(Arg, ...)");
@@ -259,14 +273,18 @@ struct Loader {
       auto it = d.actions.find(k);
       if (it != d.actions.end()) redef("action '" + sig_text(ad.name, ad.arity) + "'", it->second.loc, loc, false);
       d.actions[k] = ad;
-    } else if (f == "poss" && n == 2) {
+      break;
+    }
+    case ClauseKind::Poss: {
       T head = t->arg(0);
       if (!(head->is_atom() || head->is_compound())) {
         bad("poss/2 expects an action and a condition");
         return;
       }
       d.poss[sig(head->name, head->arity)].push_back(PossDecl{head, t->arg(1), loc});
-    } else if (f == "initially" && n == 2) {
+      break;
+    }
+    case ClauseKind::Initially: {
       InitDecl in;
       in.fluent = t->arg(0);
       in.loc = loc;
@@ -288,9 +306,13 @@ struct Loader {
         in.dist.push_back({Num(1), v});
       }
       d.inits.push_back(in);
-    } else if (f == "initial_belief" && n == 1) {
+      break;
+    }
+    case ClauseKind::InitialBelief: {
       d.initial_beliefs.push_back({t->arg(0), loc});
-    } else if (f == "proc" && n == 2) {
+      break;
+    }
+    case ClauseKind::Proc: {
       T head = t->arg(0);
       if (!(head->is_atom() || head->is_compound()) || head->op == Op::Cons) {
         bad("proc/2 expects a procedure head name or name(X, ...) and a body");
@@ -317,7 +339,9 @@ struct Loader {
       if (it != d.procs.end())
         redef("procedure '" + sig_text(pd.name, pd.arity) + "'", it->second.loc, loc, it->second.from_stdlib);
       d.procs[k] = pd;
-    } else if (f == "process" && n == 2) {
+      break;
+    }
+    case ClauseKind::Process: {
       if (!t->arg(0)->is_atom()) {
         bad("process/2 expects a process name (an atom) and its model program");
         return;
@@ -330,7 +354,9 @@ struct Loader {
           return;
         }
       d.processes.push_back(ProcessDecl{t->arg(0), t->arg(1), loc});
-    } else if (f == "query" && n == 2) {
+      break;
+    }
+    case ClauseKind::Query: {
       T name = t->arg(0);
       if (!name->is_atom()) {
         bad("query/2 expects a query name (an atom) and a formula or numeric expression");
@@ -344,9 +370,13 @@ struct Loader {
           return;
         }
       d.queries.push_back(QueryDecl{ast::sym_name(name->name), t->arg(1), loc});
-    } else if (f == "param" && n == 2) {
+      break;
+    }
+    case ClauseKind::Param: {
       // declared (and substituted) by apply_params before the clauses are lowered
-    } else if (f == "include" && n == 1) {
+      break;
+    }
+    case ClauseKind::Include: {
       T p = t->arg(0);
       if (!(p->is_atom() || p->kind == Kind::String)) {
         bad("include/1 expects a file name in quotes: include('other.pg')");
@@ -380,9 +410,8 @@ struct Loader {
       uint32_t id = support::sources().add(path.string(), path.string(), ss.str());
       auto cl = syntax::parse_file(id, diags);
       load_clauses(d, std::move(cl), path.parent_path().string(), diags, opt, redefined, include_depth + 1);
-    } else {
-      bad("unknown clause '" + sig_text(t->name, n) +
-          "': expected domain, fluent, observable, action, poss, initially, initial_belief, proc, process, query, param or include");
+      break;
+    }
     }
   }
 };

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <set>
 
+#include "domain/clause_kinds.hpp"
 #include "domain/domain.hpp"
+#include "support/suggest.hpp"
 
 namespace pg::domain {
 
@@ -132,30 +134,12 @@ void apply_params(Domain& d, std::vector<SynTerm>& clauses, support::Diagnostics
   }
   if (d.params.empty()) return;
   // Declaration names (the first argument) and domain lists are not values.
-  static const std::set<std::string> named = {"fluent",  "action",     "poss",    "proc",   "process",
-                                              "query",   "initially",  "include", "observable"};
   for (auto& c : clauses) {
     if (c.kind != SynKind::Compound || c.name == "param" || c.name == "domain") continue;
-    for (size_t i = named.count(c.name) ? 1 : 0; i < c.args.size(); ++i) substitute_params(d, c.args[i]);
+    auto kind = clause_kind(c.name, c.args.size());
+    for (size_t i = kind && clause_kind_info(*kind).names_first ? 1 : 0; i < c.args.size(); ++i)
+      substitute_params(d, c.args[i]);
   }
-}
-
-std::string closest_name(const std::string& name, const std::vector<std::string>& names) {
-  std::string best;
-  // At most a third of the name's length away, and at least 1 (2 from 4 letters on).
-  size_t best_d = std::max<size_t>(name.size() >= 4 ? 2 : 1, name.size() / 3) + 1;
-  for (auto& n : names) {
-    std::vector<size_t> prev(n.size() + 1), cur(n.size() + 1);
-    for (size_t j = 0; j <= n.size(); ++j) prev[j] = j;
-    for (size_t i = 1; i <= name.size(); ++i) {
-      cur[0] = i;
-      for (size_t j = 1; j <= n.size(); ++j)
-        cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (name[i - 1] == n[j - 1] ? 0 : 1)});
-      std::swap(prev, cur);
-    }
-    if (prev[n.size()] < best_d) best_d = prev[n.size()], best = n;
-  }
-  return best;
 }
 
 void check_params(const Domain& d, support::Diagnostics& diags) {
@@ -163,7 +147,7 @@ void check_params(const Domain& d, support::Diagnostics& diags) {
   for (auto& [n, p] : d.params) names.push_back(n);
   for (auto& [n, v] : d.param_overrides) {
     if (d.params.count(n)) continue;
-    std::string near = closest_name(n, names);
+    std::string near = support::closest_name(n, names);
     bool swept = v.loc.known() && support::sources().get(v.loc.file).name == "<sweep>";
     diags.error(v.loc, (swept ? "--sweep " : "--set ") + n + "=" + param_text(v) + ": no parameter '" + n + "' is declared" +
                            (near.empty() ? std::string(" (declare it with param(" + n + ", Default))")

@@ -39,8 +39,4 @@ void substitute_params(const Domain& d, syntax::SynTerm& t);
 // and no parameter shares its name with a fluent, action, procedure or domain.
 void check_params(const Domain& d, support::Diagnostics& diags);
 
-// The name among `names` closest to `name` (edit distance at most a third of
-// its length, at least 1, or 2 for names of 4 letters or more), or "".
-std::string closest_name(const std::string& name, const std::vector<std::string>& names);
-
 }  // namespace pg::domain

@@ -1,5 +1,5 @@
 // Unit tests of domain/params: parameter values replace their atoms at
-// load time; the closest-name suggestion for --set.
+// load time; the closest-name suggestion is tested with support/suggest.
 #include <catch2/catch.hpp>
 
 #include "../support/test_helpers.hpp"
@@ -38,13 +38,6 @@ TEST_CASE("param: an override replaces the default", "[domain][params]") {
   REQUIRE_FALSE(diags.has_errors());
   CHECK(d.proc(pg::ast::sym("main"), 0)->body == term("prob(0.5, nil)"));
   CHECK(d.params.at("rate").overridden);
-}
-
-TEST_CASE("closest_name suggests a near name only", "[domain][params]") {
-  std::vector<std::string> names{"accuracy", "delay", "rate"};
-  CHECK(domain::closest_name("acuracy", names) == "accuracy");
-  CHECK(domain::closest_name("dealy", names) == "delay");
-  CHECK(domain::closest_name("speed", names).empty());
 }
 
 TEST_CASE("param_is_number: numbers and arithmetic on them", "[domain][params]") {
