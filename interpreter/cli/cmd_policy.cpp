@@ -6,6 +6,7 @@
 
 #include "ast/printer.hpp"
 #include "cli/common.hpp"
+#include "cli/json_error.hpp"
 #include "cli/policy_output.hpp"
 #include "projection/closed_loop.hpp"
 #include "projection/initial.hpp"
@@ -52,7 +53,10 @@ int cmd_policy(const std::vector<std::string>& args) {
 
   domain::Domain d;
   support::Diagnostics diags;
-  if (!load_and_check(file, main, check::CheckOptions::Rp::Belief, d, diags)) return kFail;
+  if (!load_and_check(file, main, check::CheckOptions::Rp::Belief, d, diags)) {
+    if (format == "json") print_json_errors(diags);
+    return kFail;
+  }
   std::vector<std::pair<std::string, ast::T>> watch;
   if (vm.count("watch"))
     for (auto& w : vm["watch"].as<std::vector<std::string>>()) {
@@ -61,6 +65,7 @@ int cmd_policy(const std::vector<std::string>& args) {
     }
   if (diags.has_errors()) {
     print_diags(diags);
+    if (format == "json") print_json_errors(diags);
     return kFail;
   }
   print_diags(diags);
@@ -70,7 +75,9 @@ int cmd_policy(const std::vector<std::string>& args) {
     projection::Policy pol = exact ? policy_of<support::Rational>(e, prog, lim, watch, true)
                                    : policy_of<double>(e, prog, lim, watch, false);
     if (!pol.value) {
-      std::cerr << "pgolog policy: error: '" << main << "' reaches no solve(P, H, U): there is no policy to show\n";
+      std::string msg = "'" + main + "' reaches no solve(P, H, U): there is no policy to show";
+      std::cerr << "pgolog policy: error: " << msg << "\n";
+      if (format == "json") print_json_error({}, msg);
       return kFail;
     }
     if (format == "json")
@@ -82,6 +89,7 @@ int cmd_policy(const std::vector<std::string>& args) {
   } catch (const semantics::RuntimeError& err) {
     std::cout.flush();
     print_runtime_error(err);
+    if (format == "json") print_json_error(err.loc, err.message);
     return kFail;
   }
   return kOk;

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "cli/common.hpp"
+#include "cli/json_error.hpp"
 #include "cli/project_one.hpp"
 #include "cli/project_output.hpp"
 #include "grammar/parser.hpp"
@@ -180,6 +181,7 @@ int cmd_project(const std::vector<std::string>& args) {
   }
   if (diags.has_errors()) {
     print_diags(diags);
+    if (format == "json") print_json_errors(diags);
     return kFail;
   }
   size_t nvalues = sweep ? sweep->values.size() : 1;
@@ -207,7 +209,10 @@ int cmd_project(const std::vector<std::string>& args) {
       }
       support::Diagnostics ds;
       // GOLOG_rp restrictions apply when the plan appeals to beliefs (closed loop).
-      if (!load_and_check(file, main, check::CheckOptions::Rp::Belief, *l.d, ds, lim.max_steps.has_value())) return kFail;
+      if (!load_and_check(file, main, check::CheckOptions::Rp::Belief, *l.d, ds, lim.max_steps.has_value())) {
+        if (format == "json") print_json_errors(ds);
+        return kFail;
+      }
       const domain::Domain& d = *l.d;
       if (vm.count("query")) {
         for (auto& qtext : vm["query"].as<std::vector<std::string>>()) {
@@ -226,6 +231,7 @@ int cmd_project(const std::vector<std::string>& args) {
       }
       if (ds.has_errors()) {
         print_diags(ds);
+        if (format == "json") print_json_errors(ds);
         return kFail;
       }
       if (loaded.empty()) print_diags(ds);  // warnings, once
@@ -273,6 +279,7 @@ int cmd_project(const std::vector<std::string>& args) {
     } catch (const semantics::RuntimeError& err) {
       if (progress_shown && tty) std::cerr << "\r" << std::string(78, ' ') << "\r";
       print_runtime_error(err);
+      if (format == "json") print_json_error(err.loc, err.message);
       if (loaded.size() > 1)
         std::cerr << "pgolog project: note: in the projection of '" << l.main << "'"
                   << (l.sweep ? " with " + l.sweep->first + "=" + l.sweep->second : std::string()) << "\n";

@@ -6,6 +6,7 @@
 
 #include "ast/printer.hpp"
 #include "cli/common.hpp"
+#include "cli/json_error.hpp"
 #include "cli/run_output.hpp"
 #include "grammar/parser.hpp"
 #include "online/run.hpp"
@@ -168,7 +169,10 @@ int cmd_run(const std::vector<std::string>& args) {
   support::set_exact_arithmetic(vm.count("exact") > 0);
   domain::Domain d;
   support::Diagnostics diags;
-  if (!load_and_check(file, main, check::CheckOptions::Rp::On, d, diags, ro.max_steps.has_value())) return kFail;
+  if (!load_and_check(file, main, check::CheckOptions::Rp::On, d, diags, ro.max_steps.has_value())) {
+    if (format == "json") print_json_errors(diags);
+    return kFail;
+  }
   if (vm.count("watch"))
     for (auto& w : vm["watch"].as<std::vector<std::string>>()) {
       ast::T t;
@@ -195,6 +199,7 @@ int cmd_run(const std::vector<std::string>& args) {
   }
   if (diags.has_errors()) {
     print_diags(diags);
+    if (format == "json") print_json_errors(diags);
     return kFail;
   }
   print_diags(diags);
@@ -207,6 +212,7 @@ int cmd_run(const std::vector<std::string>& args) {
     return do_run<double>(e, init, prog, ro, truth, format == "json", file, main);
   } catch (const semantics::RuntimeError& err) {
     print_runtime_error(err);
+    if (format == "json") print_json_error(err.loc, err.message);
     return kFail;
   }
 }
