@@ -28,7 +28,9 @@ lat = os.path.join(tmp, "latin1.pg")
 open(lat, "wb").write(b"fluent(a).\ninitially(a, [0.5 : true, 0.5 : false]).\nquery('\xe9t\xe9', a).\nproc(main, []).\n")
 for cmd in (["check", lat], ["project", lat, "--format", "json"], ["run", lat, "--format", "json"]):
     rc, out, err, _ = run(cmd)
-    ok(rc == 1 and f"{lat}:3:8: error: not valid UTF-8 (byte 0xE9)" in err and out == b"",
+    # Text mode prints nothing on stdout; JSON mode the error object (docs/cli.md).
+    quiet = out == b"" if cmd[0] == "check" else json.loads(out)["error"]["line"] == 3
+    ok(rc == 1 and f"{lat}:3:8: error: not valid UTF-8 (byte 0xE9)" in err and quiet,
        f"{cmd[0]}: Latin-1 in a file is a located error", (rc, err, out))
 # a print in run --format json
 lat2 = os.path.join(tmp, "latin1_print.pg")
