@@ -261,7 +261,7 @@ struct NamesPass {
       program(t.args[1], sc);
       return;
     }
-    if (((n == "let" || n == "foreach") && ar == 2) || (n == "pickBest" && ar == 2)) return binder_program(t, sc);
+    if ((n == "let" || n == "foreach" || n == "pickBest") && ar == 2) return binder_program(t, sc);
     if (n == "print" && ar == 1) return any_term(t.args[0], sc);
     if (n == "solve" && ar == 3) {  // LANGUAGE.md §8; where it may appear: solve_check.cpp
       program(t.args[0], sc);
