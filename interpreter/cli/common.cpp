@@ -104,7 +104,7 @@ bool check_cli_term(const std::string& what, syntax::SynTerm& t, const domain::D
     check::check_truth(d, t, diags);
   else
     check::check_expression(d, t, diags);
-  out = domain::lower(t, diags);
+  out = domain::lower_located(t, diags);
   return diags.error_count() == before;
 }
 
