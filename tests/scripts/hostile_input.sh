@@ -26,7 +26,9 @@ def run(args, stdin=b"", timeout=60):
 lat = write("latin1.pg", b"fluent(a).\ninitially(a, [0.5 : true, 0.5 : false]).\nquery('\xe9t\xe9', a).\nproc(main, []).\n")
 for cmd in (["check", lat], ["project", lat, "--format", "json"], ["run", lat, "--format", "json"]):
     rc, out, err, _ = run(cmd)
-    ok(rc == 1 and f"{lat}:3:8: error: not valid UTF-8 (byte 0xE9)" in err and out == b"",
+    # Text mode prints nothing on stdout; JSON mode the error object (docs/cli.md).
+    quiet = out == b"" if cmd[0] == "check" else json.loads(out)["error"]["line"] == 3
+    ok(rc == 1 and f"{lat}:3:8: error: not valid UTF-8 (byte 0xE9)" in err and quiet,
        f"{cmd[0]}: Latin-1 in a file is a located error", (rc, err, out))
 # a print in run --format json
 lat2 = write("latin1_print.pg", b"proc(main, print('caf\xe9')).\n")
