@@ -27,8 +27,6 @@
 namespace pg::ast {
 namespace {
 
-bool g_threads = false;
-
 // Names are appended under a lock and read without one: they live in
 // fixed chunks that never move.
 constexpr size_t kChunk = 4096, kMaxChunks = 4096;
@@ -206,17 +204,9 @@ T intern(Kind kind, Sym name, const Num* num, std::span<const T> args, uint32_t 
     pv->store.set.insert(n->hash, n);
     return n;
   }
-  // With threads, each thread first asks its own cache of terms it has seen
-  // (no lock: shared terms are immutable and never freed while threads run).
-  thread_local support::FlatSet<const Node*> seen;
-  if (g_threads)
-    if (const Node* found = seen.find(k.hash, match)) return found;
-  std::unique_lock<std::mutex> lock(sh.m, std::defer_lock);
-  if (g_threads) lock.lock();
-  if (const Node* found = sh.store.set.find(k.hash, match)) {
-    if (g_threads) seen.insert(k.hash, found);
-    return found;
-  }
+  // Threads work in private generations (above); the shared table is only
+  // written by the main thread, while no private generation exists.
+  if (const Node* found = sh.store.set.find(k.hash, match)) return found;
   if (tb.privates.load(std::memory_order_relaxed) > 0) {
     // A thread without a private generation changing the frozen table: a bug.
     std::fprintf(stderr, "pgolog: internal error: a term was created outside the workers' private generations\n");
@@ -226,7 +216,6 @@ T intern(Kind kind, Sym name, const Num* num, std::span<const T> args, uint32_t 
   n->op = classify(kind, name, args.size());
   if (tb.gen.track(n->id)) sh.store.young.push_back(n);
   sh.store.set.insert(n->hash, n);
-  if (g_threads) seen.insert(n->hash, n);
   return n;
 }
 
@@ -455,7 +444,6 @@ uint64_t next_id() { return tl_private ? tl_private->next_id : table().next_id.l
 }  // namespace
 
 bool open() {
-  if (g_threads && !tl_private) return false;
   return gen().open(next_id());
 }
 
@@ -510,7 +498,6 @@ size_t sweep() {
 size_t collected_count() { return gen().collected; }
 
 }  // namespace gc
-void enable_thread_safety() { g_threads = true; }
 
 void private_begin() {
   if (tl_private) return;
@@ -534,8 +521,6 @@ bool shared_frozen() { return table().privates.load(std::memory_order_relaxed) >
 
 support::Loc loc_of(T t) {
   Table& tb = table();
-  std::unique_lock<std::mutex> lock(tb.loc_m, std::defer_lock);
-  if (g_threads) lock.lock();
   auto it = tb.locs.find(t);
   return it == tb.locs.end() ? support::Loc{} : it->second;
 }
@@ -543,8 +528,6 @@ support::Loc loc_of(T t) {
 void set_loc(T t, support::Loc loc) {
   if (!loc.known()) return;
   Table& tb = table();
-  std::unique_lock<std::mutex> lock(tb.loc_m, std::defer_lock);
-  if (g_threads) lock.lock();
   tb.locs.emplace(t, loc);
 }
 

@@ -125,10 +125,7 @@ struct Names {
 const Names& names();
 
 // Number of live interned nodes: created minus collected (for --stats).
-size_t interned_count();  // in a private generation: the shared terms plus its own
-// Enables locking in the intern table (call before using terms from several threads).
-void enable_thread_safety();
-
+size_t interned_count();  
 // Collection of terms that are no longer used (single-threaded drivers only).
 // Terms interned while a collection scope is open are "young"; a young term
 // is only ever referenced by younger terms and by the driver's own roots, so

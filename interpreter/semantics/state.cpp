@@ -66,7 +66,6 @@ Table& table() {
   static Table* t = new Table;  // never destroyed: states live until exit
   return *t;
 }
-bool g_lock = false;
 
 // A worker thread's private states (see ast::private_begin).
 struct Private {
@@ -93,15 +92,9 @@ State intern(StateNode&& n) {
     pv->store.set.insert(slot->hash, slot);
     return slot;
   }
-  thread_local support::FlatSet<const StateNode*> seen;  // lock-free first look (threads)
-  if (g_lock)
-    if (const StateNode* f = seen.find(n.hash, match)) return f;
-  std::unique_lock<std::mutex> lock(sh.m, std::defer_lock);
-  if (g_lock) lock.lock();
-  if (const StateNode* f = sh.store.set.find(n.hash, match)) {
-    if (g_lock) seen.insert(n.hash, f);
-    return f;
-  }
+  // Threads work in private generations (above); the shared table is only
+  // written by the main thread, while no private generation exists.
+  if (const StateNode* f = sh.store.set.find(n.hash, match)) return f;
   if (ast::shared_frozen()) {
     // A thread without a private generation changing the frozen table: a bug.
     std::fprintf(stderr, "pgolog: internal error: a state was created outside the workers' private generations\n");
@@ -111,7 +104,6 @@ State intern(StateNode&& n) {
   slot->id = tb.next_id.fetch_add(1, std::memory_order_relaxed) + 1;
   if (tb.gen.track(slot->id)) sh.store.young.push_back(slot);
   sh.store.set.insert(slot->hash, slot);
-  if (g_lock) seen.insert(slot->hash, slot);
   return slot;
 }
 
@@ -187,7 +179,6 @@ size_t interned_states() {
   if (Private* pv = tl_private) return shared + pv->store.set.size();
   return shared;
 }
-void enable_thread_safety() { g_lock = true; }
 
 void private_begin() {
   if (tl_private) return;
@@ -206,7 +197,6 @@ Gen& gen() { return tl_private ? tl_private->gen : table().gen; }
 }  // namespace
 
 bool open() {
-  if (g_lock && !tl_private) return false;
   return gen().open(tl_private ? tl_private->next_id : table().next_id.load());
 }
 

@@ -70,8 +70,5 @@ size_t young_count();
 void mark(State s);
 bool dead(State s);
 size_t sweep();
-}  // namespace state_gc
-// Enables locking of the state table (before using states from several threads).
-void enable_thread_safety();
-
+}  
 }  // namespace pg::semantics
