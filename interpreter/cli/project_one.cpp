@@ -17,7 +17,7 @@ std::vector<std::pair<std::string, std::string>> initial_values(const domain::Do
   std::vector<ast::T> keys;
   for (auto& in : d.inits)
     if (in.fluent->ground) keys.push_back(in.fluent);
-  for (auto& [k, v] : s->kv) keys.push_back(k);
+  for (auto& [k, v] : s->kv()) keys.push_back(k);
   std::vector<std::pair<std::string, std::string>> out;
   for (ast::T k : keys) {
     std::string name = ast::show(k);

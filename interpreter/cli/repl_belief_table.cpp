@@ -71,7 +71,7 @@ void print_belief_table(const domain::Domain& d, belief::Belief<W> b, const supp
   // Register keys set anywhere.
   std::vector<T> regs;
   for (auto* en : es)
-    for (auto& [k, v] : en->s->kv)
+    for (auto& [k, v] : en->s->kv())
       if (k->op == Op::Reg && std::find(regs.begin(), regs.end(), k) == regs.end()) regs.push_back(k);
   // name -> value per entry
   std::map<std::string, std::vector<T>> vals;

@@ -69,7 +69,7 @@ std::vector<std::vector<size_t>> never_meeting_classes(const domain::Domain& d,
   std::map<std::vector<std::pair<T, T>>, size_t> index;
   for (size_t i = 0; i < init.size(); ++i) {
     std::vector<std::pair<T, T>> fixed;
-    for (auto& kv : init[i].second->kv)
+    for (auto& kv : init[i].second->kv())
       if (!changing->count(domain::sig(kv.first->name, kv.first->arity))) fixed.push_back(kv);
     auto [it, fresh] = index.emplace(std::move(fixed), classes.size());
     if (fresh) classes.emplace_back();

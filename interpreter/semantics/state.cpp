@@ -16,21 +16,16 @@ namespace {
 
 size_t mix(size_t h, size_t v) { return h ^ (v + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2)); }
 
-struct Eq {
-  bool operator()(const StateNode* a, const StateNode* b) const {
-    return a->hash == b->hash && a->start.identical(b->start) && a->kv == b->kv;
-  }
-};
-
-// State storage: lookup set, nodes, and for collection the young states
-// and freed slots.
+// Storage for one kind of interned node (fluent parts, states): lookup set,
+// nodes, and for collection the young nodes and freed slots.
+template <class N>
 struct Store {
-  support::FlatSet<const StateNode*> set;
-  std::deque<StateNode> nodes;
-  std::vector<StateNode*> young, free;
+  support::FlatSet<const N*> set;
+  std::deque<N> nodes;
+  std::vector<N*> young, free;
 
-  StateNode* alloc(StateNode&& n) {
-    StateNode* slot;
+  N* alloc(N&& n) {
+    N* slot;
     if (!free.empty()) {
       slot = free.back();
       free.pop_back();
@@ -43,101 +38,111 @@ struct Store {
   }
 
   size_t sweep(uint64_t from) {
-    return support::sweep_young(set, young, from, [&](StateNode* n) {
-      n->kv.clear();
-      n->start = Num();  // releases an unbounded number
+    return support::sweep_young(set, young, from, [&](N* n) {
+      *n = N{};  // releases the entries, an unbounded start
       free.push_back(n);
     });
   }
 };
 
-constexpr size_t kShards = 32;
-struct Shard {
-  std::mutex m;
-  Store store;
-};
 using Gen = support::Generation;
+// One table per kind of node (the shared one; a worker's private one).
+template <class N>
 struct Table {
-  Shard shards[kShards];
-  std::atomic<uint64_t> next_id{0};
+  Store<N> store;
+  uint64_t next_id = 0;
   Gen gen;
 };
-Table& table() {
-  static Table* t = new Table;  // never destroyed: states live until exit
+struct Shared {
+  Table<FluentsNode> fl;
+  Table<StateNode> st;
+};
+Shared& shared() {
+  static Shared* t = new Shared;  // never destroyed: states live until exit
   return *t;
 }
 
 // A worker thread's private states (see ast::private_begin).
-struct Private {
-  Store store;
-  uint64_t next_id = 0;
-  Gen gen;
-};
-thread_local Private* tl_private = nullptr;
+thread_local Shared* tl_private = nullptr;
 
-State intern(StateNode&& n) {
-  n.hash = n.start.hash();
-  for (auto& [k, v] : n.kv) n.hash = mix(mix(n.hash, k->id), v->id);
-  n.hash = support::fmix64(n.hash);
-  Table& tb = table();
-  Eq eq;
-  auto match = [&](const StateNode* x) { return eq(x, &n); };
-  Shard& sh = tb.shards[n.hash >> 59];
-  if (Private* pv = tl_private) {
-    if (const StateNode* f = sh.store.set.find(n.hash, match)) return f;  // frozen: no lock
-    if (const StateNode* f = pv->store.set.find(n.hash, match)) return f;
-    StateNode* slot = pv->store.alloc(std::move(n));
-    slot->id = ++pv->next_id;
-    if (pv->gen.track(slot->id)) pv->store.young.push_back(slot);
-    pv->store.set.insert(slot->hash, slot);
+template <class N, class Match>
+const N* intern_in(Table<N> Shared::*which, N&& n, Match&& match) {
+  Table<N>& sh = shared().*which;
+  if (Shared* pv = tl_private) {
+    if (const N* f = sh.store.set.find(n.hash, match)) return f;  // frozen: no lock
+    Table<N>& t = pv->*which;
+    if (const N* f = t.store.set.find(n.hash, match)) return f;
+    N* slot = t.store.alloc(std::move(n));
+    slot->id = ++t.next_id;
+    if (t.gen.track(slot->id)) t.store.young.push_back(slot);
+    t.store.set.insert(slot->hash, slot);
     return slot;
   }
   // Threads work in private generations (above); the shared table is only
   // written by the main thread, while no private generation exists.
-  if (const StateNode* f = sh.store.set.find(n.hash, match)) return f;
+  if (const N* f = sh.store.set.find(n.hash, match)) return f;
   if (ast::shared_frozen()) {
     // A thread without a private generation changing the frozen table: a bug.
     std::fprintf(stderr, "pgolog: internal error: a state was created outside the workers' private generations\n");
     std::abort();
   }
-  StateNode* slot = sh.store.alloc(std::move(n));
-  slot->id = tb.next_id.fetch_add(1, std::memory_order_relaxed) + 1;
-  if (tb.gen.track(slot->id)) sh.store.young.push_back(slot);
+  N* slot = sh.store.alloc(std::move(n));
+  slot->id = ++sh.next_id;
+  if (sh.gen.track(slot->id)) sh.store.young.push_back(slot);
   sh.store.set.insert(slot->hash, slot);
   return slot;
+}
+
+Fluents intern_fluents(std::vector<std::pair<T, T>>&& kv) {
+  FluentsNode n;
+  n.kv = std::move(kv);
+  size_t h = 0x51ed27;
+  for (auto& [k, v] : n.kv) h = mix(mix(h, k->id), v->id);
+  n.hash = support::fmix64(h);
+  return intern_in(&Shared::fl, std::move(n),
+                   [&](const FluentsNode* x) { return x->hash == n.hash && x->kv == n.kv; });
+}
+
+State intern_state(Fluents f, const Num& start) {
+  StateNode n;
+  n.start = start;
+  n.fl = f;
+  n.hash = support::fmix64(mix(start.hash(), f->id));
+  return intern_in(&Shared::st, std::move(n), [&](const StateNode* x) {
+    return x->hash == n.hash && x->fl == f && x->start.identical(start);
+  });
 }
 
 bool key_less(const std::pair<T, T>& a, const std::pair<T, T>& b) { return a.first->id < b.first->id; }
 
 }  // namespace
 
+State state_at(Fluents f, const Num& t) { return intern_state(f, t); }
+
 State make_state(const domain::Domain& d, Num start, std::vector<std::pair<T, T>> kv) {
   std::stable_sort(kv.begin(), kv.end(), key_less);
   // Keep the last of equal keys, drop defaults.
-  StateNode n;
-  n.start = start;
+  std::vector<std::pair<T, T>> out;
   for (size_t i = 0; i < kv.size(); ++i) {
     if (i + 1 < kv.size() && kv[i + 1].first == kv[i].first) continue;
     T def = d.default_value(kv[i].first);
     if (kv[i].second == def) continue;
     if (def->is_num() && kv[i].second->is_num() && def->num == kv[i].second->num) continue;
-    n.kv.push_back(kv[i]);
+    out.push_back(kv[i]);
   }
-  return intern(std::move(n));
+  return intern_state(intern_fluents(std::move(out)), start);
 }
 
 T value_of(const domain::Domain& d, State s, T key) {
-  auto it = std::lower_bound(s->kv.begin(), s->kv.end(), std::pair<T, T>{key, nullptr}, key_less);
-  if (it != s->kv.end() && it->first == key) return it->second;
+  const auto& kv = s->fl->kv;
+  auto it = std::lower_bound(kv.begin(), kv.end(), std::pair<T, T>{key, nullptr}, key_less);
+  if (it != kv.end() && it->first == key) return it->second;
   return d.default_value(key);
 }
 
 State with_start(State s, Num t) {
   if (s->start.identical(t)) return s;
-  StateNode n;
-  n.start = t;
-  n.kv = s->kv;
-  return intern(std::move(n));
+  return intern_state(s->fl, t);
 }
 
 State with_updates(const domain::Domain& d, State s, const std::vector<std::pair<T, T>>& updates) {
@@ -158,32 +163,35 @@ State with_updates(const domain::Domain& d, State s, const std::vector<std::pair
     if (e.second == def) return true;
     return def->is_num() && e.second->is_num() && def->num == e.second->num;
   };
-  StateNode n;
-  n.start = s->start;
-  n.kv.reserve(s->kv.size() + up.size());
+  const auto& kv = s->fl->kv;
+  std::vector<std::pair<T, T>> out;
+  out.reserve(kv.size() + up.size());
   size_t i = 0, j = 0;
-  while (i < s->kv.size() || j < up.size()) {
-    if (j == up.size() || (i < s->kv.size() && s->kv[i].first->id < up[j].first->id)) {
-      n.kv.push_back(s->kv[i++]);
+  while (i < kv.size() || j < up.size()) {
+    if (j == up.size() || (i < kv.size() && kv[i].first->id < up[j].first->id)) {
+      out.push_back(kv[i++]);
     } else {
-      if (i < s->kv.size() && s->kv[i].first == up[j].first) ++i;  // replaced
-      if (!is_default(up[j])) n.kv.push_back(up[j]);
+      if (i < kv.size() && kv[i].first == up[j].first) ++i;  // replaced
+      if (!is_default(up[j])) out.push_back(up[j]);
       ++j;
     }
   }
-  return intern(std::move(n));
+  if (out == kv) return s;
+  return intern_state(intern_fluents(std::move(out)), s->start);
 }
 
 size_t interned_states() {
-  size_t shared = table().next_id.load() - table().gen.collected;
-  if (Private* pv = tl_private) return shared + pv->store.set.size();
-  return shared;
+  Shared& sh = shared();
+  size_t n = sh.st.next_id - sh.st.gen.collected;
+  if (Shared* pv = tl_private) return n + pv->st.store.set.size();
+  return n;
 }
 
 void private_begin() {
   if (tl_private) return;
-  tl_private = new Private;
-  tl_private->next_id = table().next_id.load();
+  tl_private = new Shared;
+  tl_private->fl.next_id = shared().fl.next_id;
+  tl_private->st.next_id = shared().st.next_id;
 }
 
 void private_end() {
@@ -193,47 +201,53 @@ void private_end() {
 
 namespace state_gc {
 namespace {
-Gen& gen() { return tl_private ? tl_private->gen : table().gen; }
+Shared& tables() { return tl_private ? *tl_private : shared(); }
 }  // namespace
 
 bool open() {
-  return gen().open(tl_private ? tl_private->next_id : table().next_id.load());
+  Shared& t = tables();
+  if (t.st.gen.is_open()) return false;
+  t.fl.gen.open(t.fl.next_id);
+  t.st.gen.open(t.st.next_id);
+  return true;
 }
 
 void close() {
-  gen().close();
-  if (tl_private) {
-    tl_private->store.young.clear();
-  } else {
-    for (Shard& sh : table().shards) sh.store.young.clear();
-  }
+  Shared& t = tables();
+  t.fl.gen.close();
+  t.st.gen.close();
+  t.fl.store.young.clear();
+  t.st.store.young.clear();
 }
 
-size_t young_count() { return gen().young; }
+size_t young_count() {
+  Shared& t = tables();
+  return t.st.gen.young + t.fl.gen.young;
+}
 
 void mark(State s) {
-  if (s->id < gen().young_from || s->marked) return;
+  Shared& t = tables();
+  if (s->id < t.st.gen.young_from || s->marked) return;
   s->marked = true;
-  for (auto& [k, v] : s->kv) {
+  Fluents f = s->fl;
+  if (f->id < t.fl.gen.young_from || f->marked) return;
+  f->marked = true;
+  for (auto& [k, v] : f->kv) {
     ast::gc::mark(k);
     ast::gc::mark(v);
   }
 }
 
-bool dead(State s) { return gen().young_id(s->id) && !s->marked; }
+bool dead(State s) { return tables().st.gen.young_id(s->id) && !s->marked; }
 
 size_t sweep() {
-  Gen& g = gen();
-  if (!g.is_open()) return 0;
-  const uint64_t from = g.young_from;
-  size_t freed = 0;
-  if (tl_private) {
-    freed = tl_private->store.sweep(from);
-  } else {
-    for (Shard& sh : table().shards) freed += sh.store.sweep(from);
-  }
-  g.freed(freed);
-  return freed;
+  Shared& t = tables();
+  if (!t.st.gen.is_open()) return 0;
+  size_t freed = t.st.store.sweep(t.st.gen.young_from);
+  t.st.gen.freed(freed);
+  size_t ffreed = t.fl.store.sweep(t.fl.gen.young_from);
+  t.fl.gen.freed(ffreed);
+  return freed + ffreed;
 }
 
 }  // namespace state_gc

@@ -12,12 +12,24 @@ namespace pg::semantics {
 using ast::T;
 using support::Num;
 
+// The fluent part of a state, interned on its own so that states that differ
+// only in `start` share it (a jump to the next time point copies nothing).
+struct FluentsNode {
+  std::vector<std::pair<T, T>> kv;  // (fluent key, value), sorted by key id, no defaults
+  size_t hash = 0;
+  uint64_t id = 0;
+  mutable bool marked = false;
+};
+using Fluents = const FluentsNode*;
+
 struct StateNode {
   Num start;
-  std::vector<std::pair<T, T>> kv;  // (fluent key, value), sorted by key id, no defaults
+  Fluents fl = nullptr;
   size_t hash = 0;
   uint64_t id = 0;  // 64 bits: never wraps
   mutable bool marked = false;  // reachable, during a collection
+  // (fluent key, value), sorted by key id, no defaults
+  const std::vector<std::pair<T, T>>& kv() const { return fl->kv; }
 };
 using State = const StateNode*;
 
@@ -28,6 +40,8 @@ State make_state(const domain::Domain& d, Num start, std::vector<std::pair<T, T>
 T value_of(const domain::Domain& d, State s, T key);
 // `s` with start = t.
 State with_start(State s, Num t);
+// The state of fluents `f` at time t.
+State state_at(Fluents f, const Num& t);
 // `s` with the given assignments applied simultaneously (later ones win).
 State with_updates(const domain::Domain& d, State s, const std::vector<std::pair<T, T>>& updates);
 // Live interned states (created minus collected).

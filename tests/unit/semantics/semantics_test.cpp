@@ -71,11 +71,11 @@ TEST_CASE("state: default values are not stored", "[semantics][state]") {
   REQUIRE(w.ok());
   T fl = term("fl"), x = term("x"), loc = term("loc");
   State empty = w.s0();
-  CHECK(empty->kv.empty());
+  CHECK(empty->kv().empty());
   // Relational fluent: false is the default.
   State sf = semantics::make_state(w.d, Num(0), {{fl, term("false")}});
   CHECK(sf == empty);
-  CHECK(sf->kv.empty());
+  CHECK(sf->kv().empty());
   // Number fluent: 0 is the default.
   CHECK(semantics::make_state(w.d, Num(0), {{x, term("0")}}) == empty);
   // Enum fluent: nil is the default.
