@@ -61,7 +61,8 @@ ProjectResult project_one(const domain::Domain& d, const std::string& main,
     r = o.exact ? projection::project_exact_by_class<support::Rational>(d, init, classes, prog, lim, qs, true)
                 : projection::project_exact_by_class<double>(d, init, classes, prog, lim, qs, false);
   } else {
-    projection::PlainStepper st(e);
+    // Merged exact projection runs in relative time (docs/architecture.md).
+    projection::PlainStepper st(e, !o.no_merge);
     std::vector<projection::Start> starts;
     for (auto& [w, s] : init) starts.push_back({w, projection::Config{prog, s, nullptr, 0}});
     if (o.exact) {

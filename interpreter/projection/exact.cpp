@@ -172,6 +172,12 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
     else ++live_agenda;
   }
   const bool track_steps = lim.max_steps.has_value();
+  // An end configuration as the user sees it (a relative stepper's program
+  // made absolute at the configuration's time).
+  auto shown = [&st](Config c) {
+    c.prog = st.absolute(c.prog, c.s->start);
+    return c;
+  };
   std::vector<Node<W>> nodes;
   std::vector<End> ends;
   support::FlatMap<Config, int, ConfigHash> index;
@@ -252,7 +258,8 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
             if (res.kind == Resolution::Step && !cut) {
               const uint32_t depth = nodes[static_cast<size_t>(i)].depth + 1;
               if (!track_steps && depth > semantics::kMaxInstantSteps)
-                throw semantics::no_progress(st.engine(), semantics::NoProgress::TooManySteps, res.at.prog, now);
+                throw semantics::no_progress(st.engine(), semantics::NoProgress::TooManySteps,
+                                             st.absolute(res.at.prog, now), now);
               for (int k = 0; k < res.n; ++k) {
                 Config c = res.ch[k].c;
                 c.steps = track_steps ? steps + 1 : 0;
@@ -262,7 +269,7 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
                 auto& cn = nodes[static_cast<size_t>(j)];
                 if (cn.colour == 1)  // on the stack: the configuration recurs at this time point
                   throw semantics::no_progress(st.engine(), semantics::NoProgress::Recurs,
-                                               index.at_index(static_cast<size_t>(j)).first.prog, now);
+                                               st.absolute(index.at_index(static_cast<size_t>(j)).first.prog, now), now);
                 if (cn.colour == 0) {
                   cn.depth = depth;
                   stack.push_back(j);
@@ -309,7 +316,7 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
         if (support::is_zero(n.w)) continue;
         if (n.cut) {
           out.cut += n.w;
-          if (lim.explain) out.cut_ends.push_back(EndConfig<W>{ends[static_cast<size_t>(n.end)].at, n.w, false, now});
+          if (lim.explain) out.cut_ends.push_back(EndConfig<W>{shown(ends[static_cast<size_t>(n.end)].at), n.w, false, now});
           continue;
         }
         switch (static_cast<Resolution::Kind>(n.kind)) {
@@ -320,14 +327,14 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
           case Resolution::Blocked:
             out.blocked += n.w;
             add_end(out.blockeds, bidx, ends[static_cast<size_t>(n.end)].at, n.w);
-            if (lim.explain) add_stuck(out.stuck_ends, sidx, ends[static_cast<size_t>(n.end)].at, n.w);
+            if (lim.explain) add_stuck(out.stuck_ends, sidx, shown(ends[static_cast<size_t>(n.end)].at), n.w);
             break;
           case Resolution::Jump: {
             ++out.stats.transitions;
             const End& en = ends[static_cast<size_t>(n.end)];
             if (lim.horizon && *lim.horizon < en.time) {
               out.cut += n.w;
-              if (lim.explain) out.cut_ends.push_back(EndConfig<W>{en.at, n.w, true, now});
+              if (lim.explain) out.cut_ends.push_back(EndConfig<W>{shown(en.at), n.w, true, now});
               break;
             }
             auto [e, fresh] = bucket_at(en.time).emplace(en.at, n.w);

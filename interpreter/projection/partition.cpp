@@ -90,7 +90,7 @@ Report project_exact_by_class(const domain::Domain& d, const std::vector<std::pa
     // everything the class interned is freed when it ends; only the sums leave.
     semantics::PrivateGeneration private_generation;
     semantics::Engine e(d);
-    PlainStepper st(e);
+    PlainStepper st(e, true);
     std::vector<Start> starts;
     starts.reserve(members.size());
     for (size_t i : members) starts.push_back(Start{init[i].first, Config{prog, init[i].second, nullptr, 0}});

@@ -2,15 +2,106 @@
 
 #include "ast/printer.hpp"
 
+#include <cmath>
+
 namespace pg::projection {
 
 using semantics::RuntimeError;
 using semantics::TurnKind;
 
-Resolution PlainStepper::resolve(const Config& c) {
+Resolution PlainStepper::resolve_plain(const Config& c) {
   Resolution r;
   semantics::Walk w = semantics::walk(e_, c.prog, c.s);
   return from_walk(std::move(w), c, r);
+}
+
+// The configuration resolved by the absolute engine: its program made
+// absolute, relative mode off (errors then read exactly as without it).
+Resolution PlainStepper::resolve_absolute(const Config& c) {
+  struct Off {
+    semantics::Engine& e;
+    bool was;
+    ~Off() { e.set_relative(was); }
+  } off{e_, e_.relative()};
+  e_.set_relative(false);
+  Config a = c;
+  a.prog = e_.absolute(c.prog, c.s->start);
+  return resolve_plain(a);
+}
+
+Resolution PlainStepper::resolve(const Config& c) {
+  if (!rel_) return resolve_plain(c);
+  const Num& now = c.s->start;
+  // Relative arithmetic is exact: times that are not (doubles) or are huge
+  // go the absolute way.
+  if (!now.exact() || !(std::fabs(now.to_double()) < 1e12)) return resolve_absolute(c);
+  Key key{c.prog, c.s->fl};
+  if (auto it = cache_.find(key); it != cache_.end() && it->second.valid.contains(now)) {
+    ++hits_;
+    const Entry& en = it->second;
+    Resolution r;
+    r.kind = en.kind;
+    r.at = Config{en.at_prog, c.s, c.aux, c.steps};
+    switch (en.kind) {
+      case Resolution::Jump:
+        r.time = en.time_c.is_zero() ? en.time_k : en.time_c * now + en.time_k;
+        r.at.s = semantics::with_start(c.s, r.time);
+        break;
+      case Resolution::Step:
+        r.n = en.n;
+        for (int i = 0; i < en.n; ++i) {
+          const CachedChild& ch = en.ch[i];
+          State cs = ch.fl == c.s->fl ? c.s : semantics::state_at(ch.fl, now);
+          r.ch[i] = Child{ch.p, Config{ch.prog, cs, c.aux, c.steps}, ch.action};
+        }
+        break;
+      case Resolution::Final:
+      case Resolution::Blocked:
+      case Resolution::Error:
+        break;
+    }
+    return r;
+  }
+  ++misses_;
+  struct On {
+    semantics::Engine& e;
+    ~On() { e.set_relative(false); }
+  } on{e_};
+  e_.set_relative(true);
+  e_.begin_validity(now);
+  Resolution r;
+  semantics::Walk w;
+  try {
+    w = semantics::walk(e_, c.prog, c.s);
+  } catch (semantics::RelativeFallback&) {
+    return resolve_absolute(c);
+  }
+  const Num wake_c = w.turn.wake_c;
+  from_walk(std::move(w), c, r);
+  if (r.kind == Resolution::Error) return resolve_absolute(c);
+  bool cacheable = !e_.validity().point && r.printed.empty() && r.notes.empty();
+  Entry en;
+  if (r.kind == Resolution::Jump) {
+    Num delta = r.time - now;
+    if (!delta.exact()) return resolve_absolute(c);
+    T shifted = e_.shift(r.at.prog, delta);
+    // The shifted program is the same at every time only for a relative wake.
+    if (!(wake_c == Num(1)) && shifted != r.at.prog) cacheable = false;
+    r.at.prog = shifted;
+    en.time_c = wake_c;
+    en.time_k = r.time - wake_c * now;
+  }
+  if (!cacheable) return r;
+  en.valid = e_.validity();
+  en.kind = r.kind;
+  en.at_prog = r.at.prog;
+  en.n = r.n;
+  for (int i = 0; i < r.n; ++i) {
+    if (!(r.ch[i].c.s->start.identical(now))) return r;  // a step that moved the clock
+    en.ch[i] = CachedChild{r.ch[i].p, r.ch[i].c.prog, r.ch[i].c.s->fl, r.ch[i].action};
+  }
+  cache_[key] = en;
+  return r;
 }
 
 Resolution& from_walk(semantics::Walk&& w, const Config& c, Resolution& r) {

@@ -3,6 +3,7 @@
 #pragma once
 #include <functional>
 #include <optional>
+#include <unordered_map>
 #include <vector>
 
 #include "semantics/engine.hpp"
@@ -76,20 +77,66 @@ class Stepper {
   // A creation-order key of an aux component, for the deterministic order of
   // configurations (pointers depend on the heap layout).
   virtual uint64_t aux_order(const void* aux) const { return reinterpret_cast<uintptr_t>(aux); }
+  // A configuration's program at time `now` as the absolute engine has it
+  // (for display: a relative stepper's programs hold '$now'(k) terms).
+  virtual T absolute(T prog, const Num& now) {
+    (void)now;
+    return prog;
+  }
 };
 
 // The plain projection stepper: turn(δ, s) repeated through silent steps.
+// Relative (for exact projection, docs/architecture.md "Relative time"):
+// programs hold times relative to their configuration's, and a resolution
+// is cached by (program, fluents) for the times at which it is the same.
 class PlainStepper : public Stepper {
  public:
-  explicit PlainStepper(semantics::Engine& e) : e_(e) {}
+  explicit PlainStepper(semantics::Engine& e, bool relative = false) : e_(e), rel_(relative) {}
   Resolution resolve(const Config& c) override;
   semantics::Engine& engine() override { return e_; }
   // Not with a belief set: bel(F) would cache young formulas in the Updater.
   bool collectable() const override { return e_.belief() == nullptr; }
-  void prune_dead() override { e_.prune_dead(); }
+  void prune_dead() override {
+    cache_.clear();
+    e_.prune_dead();
+  }
+  T absolute(T prog, const Num& now) override { return rel_ ? e_.absolute(prog, now) : prog; }
+  // Resolutions answered from the cache, and computed (relative mode).
+  uint64_t cache_hits() const { return hits_; }
+  uint64_t cache_misses() const { return misses_; }
 
  private:
+  Resolution resolve_plain(const Config& c);
+  Resolution resolve_absolute(const Config& c);
+
+  struct Key {
+    T prog;
+    semantics::Fluents fl;
+    bool operator==(const Key& o) const { return prog == o.prog && fl == o.fl; }
+  };
+  struct KeyHash {
+    size_t operator()(const Key& k) const {
+      return (reinterpret_cast<size_t>(k.prog) * 0x9e3779b97f4a7c15ull) ^ (reinterpret_cast<size_t>(k.fl) >> 3);
+    }
+  };
+  struct CachedChild {
+    Num p;
+    T prog = nullptr;
+    semantics::Fluents fl = nullptr;
+    T action = nullptr;
+  };
+  struct Entry {
+    semantics::Validity valid;
+    Resolution::Kind kind = Resolution::Final;
+    T at_prog = nullptr;
+    Num time_c, time_k;  // Jump: the new time is time_c * now + time_k
+    int n = 0;
+    CachedChild ch[2];
+  };
   semantics::Engine& e_;
+  bool rel_;
+  std::unordered_map<Key, Entry, KeyHash> cache_;
+  uint64_t hits_ = 0, misses_ = 0;
 };
 
 // Limits shared by every driver.

@@ -41,7 +41,7 @@ T Engine::ground_action(T a, State s) {
         fail(x, "'" + show(a) + "': '" + show(x) + "' is not a fluent");
       out[i] = fluent_key(x, s, nullptr);
     } else {
-      out[i] = value_at(x, s, nullptr);
+      out[i] = value_abs(x, s, nullptr);
     }
   }
   return ast::compound(a->name, std::span<const T>(out, a->arity));
@@ -92,7 +92,7 @@ void Engine::effects(T eff, State s, std::vector<std::pair<T, T>>& upd) {
     T f = eff->arg(0);
     if (!(f->is_atom() || f->is_compound()) || !d_.fluent(f->name, f->arity))
       fail(eff, "left side of ':=' is not a fluent in '" + show(eff) + "'");
-    upd.push_back({fluent_key(f, s, nullptr), value_at(eff->arg(1), s, nullptr)});
+    upd.push_back({fluent_key(f, s, nullptr), value_abs(eff->arg(1), s, nullptr)});
     return;
   }
   if (eff->op == Op::If) {
@@ -119,6 +119,8 @@ State Engine::apply(T g, State s) {
     case Op::Reply:
       return with_updates(d_, s, {{ast::compound(names().reg, {g->arg(0)}), g->arg(1)}});
     case Op::TUpdate:
+      // The clock moves during a step: relative programs cannot follow.
+      if (rel_) throw RelativeFallback{};
       if (!g->arg(0)->is_num()) fail(g, "tUpdate needs a number");
       if (g->arg(0)->num < s->start)
         fail(g, "tUpdate(" + g->arg(0)->num.to_string() + ") would move time back from " + s->start.to_string());

@@ -74,6 +74,7 @@ void Engine::prune_dead() {
   auto dead = [](const auto& kv) { return ast::gc::dead(kv.first) || ast::gc::dead(kv.second); };
   std::erase_if(call_cache_, dead);
   std::erase_if(foreach_cache_, dead);
+  std::erase_if(shift_cache_, [](const auto& kv) { return ast::gc::dead(kv.first.prog) || ast::gc::dead(kv.second); });
   std::erase_if(prelude_cache_, [](const auto& kv) {
     return ast::gc::dead(kv.first.first) || (kv.first.second && ast::gc::dead(kv.first.second)) ||
            ast::gc::dead(kv.second);

@@ -37,6 +37,29 @@ class BeliefView {
 
 enum class TurnKind { Done, Silent, Step, Wait, Choice };
 
+// A number linear in the configuration's own time `now`: c * now + k. In
+// relative mode (docs/architecture.md, "Relative time") `start` is {1, 0},
+// and a time computed from it stays relative in the remaining program as the
+// term '$now'(k); everything else is {0, value}. Both parts are exact.
+struct TNum {
+  Num c, k;
+};
+
+// The times `now` for which a resolution computed in relative mode is the
+// same (every comparison, wake time and value it depended on): the interval
+// from lo to hi (strict or not), or only the time it was computed at.
+struct Validity {
+  bool point = false;
+  Num lo, hi;
+  bool lo_strict = false, hi_strict = false;
+  bool contains(const Num& now) const;
+};
+
+// Thrown in relative mode where a construct needs the absolute time in a way
+// that relative programs cannot follow (tUpdate moves the clock during a
+// step); the stepper then resolves the configuration in absolute mode.
+struct RelativeFallback {};
+
 struct Branch {
   Num p;
   T prog = nullptr;
@@ -50,6 +73,7 @@ struct Turn {
   Branch br[2];
   int n = 0;                 // Step: number of branches (1 or 2)
   std::optional<Num> wake;   // Wait: least wake time; nullopt = never
+  Num wake_c;                // Wait, relative mode: wake = wake_c * now + (wake - wake_c * now); 1 for a relative wake
   T printed = nullptr;       // Silent: a finished head that was dropped and has print(T)s in it (see prints_of)
   T entered = nullptr;       // Silent: a solve began; its running form '$solving'(P, HorizonEnd, U)
   // Step, Choice: the outermost withPol/conc's second component moved (its
@@ -75,6 +99,9 @@ class Engine {
 
   // Values and formulas in state s.
   T value(T t, State s);
+  // value(), but a time computed from `start` stays relative in relative
+  // mode (for let bindings, which put it into the remaining program).
+  T value_rel(T t, State s);
   bool holds(T f, State s);
   Num number_value(T t, State s);
 
@@ -95,7 +122,29 @@ class Engine {
   bool is_reply(T ground) const { return ground && ground->op == Op::Reply; }
 
   // Earliest time > now at which f holds (f false now); nullopt = never.
-  std::optional<Num> wake(T f, State s);
+  // `coef`: set to the wake time's coefficient of now (relative mode).
+  std::optional<Num> wake(T f, State s, Num* coef = nullptr);
+
+  // Relative mode (docs/architecture.md, "Relative time"): `start` is a time
+  // relative to the configuration's own, '$now'(k), so that a program that
+  // comes back to the same point at a later time is the same term.
+  void set_relative(bool on) { rel_ = on; }
+  bool relative() const { return rel_; }
+  // Starts recording the validity of what is computed next, at time now.
+  void begin_validity(const Num& now);
+  const Validity& validity() const { return valid_; }
+  // Marks what is being computed as valid at this time only.
+  void depends_on_now() { valid_.point = true; }
+  // Whether t is a relative time '$now'(k).
+  bool is_now(T t) const { return t->kind == ast::Kind::Compound && t->name == now_sym_ && t->arity == 1; }
+  // The term '$now'(k).
+  T now_term(const Num& k);
+  // prog with every '$now'(k) replaced by '$now'(k - delta) (a jump by delta).
+  T shift(T prog, const Num& delta);
+  // prog with every '$now'(k) replaced by the number now + k, arithmetic on
+  // numbers folded as substitution folds it: the program the absolute
+  // engine has at this point.
+  T absolute(T prog, const Num& now);
 
   // Expansion of a procedure call (cached).
   T expand_call(T call);
@@ -121,12 +170,27 @@ class Engine {
   void prune_dead();
 
  private:
-  T value_at(T t, State s, const Num* start);
+  T value_at(T t, State s, const TNum* start);
+  // value_at, a relative time made absolute (for states, actions, keys).
+  T value_abs(T t, State s, const TNum* start);
   // The numeric value of t without interning intermediate numbers; false
   // when t is not a number (or an operation would fail: the caller then
   // takes the general path, which reports the mistake).
-  bool eval_num(T t, State s, const Num* start, Num& out);
-  bool holds_at(T f, State s, const Num* start);
+  bool eval_num(T t, State s, const TNum* start, Num& out);
+  bool eval_tnum(T t, State s, const TNum* start, TNum& out);
+  bool holds_at(T f, State s, const TNum* start);
+  // Relative-time arithmetic (reltime.cpp): exact, or made absolute (and
+  // valid at this time only) where a part would not be exact.
+  TNum now_of(State s, const TNum* start) const;
+  Num abs_of(const TNum& x, State s) const;
+  TNum t_add(const TNum& a, const TNum& b, State s, bool sub);
+  TNum t_mul(const TNum& a, const TNum& b, State s);
+  bool t_div(const TNum& a, const TNum& b, State s, TNum& out);
+  TNum t_neg(const TNum& a);
+  T term_of(const TNum& x, State s);
+  // compare_values (tolerant) or exact comparison of two numbers linear in
+  // now, narrowing the validity to the times that give the same answer.
+  int t_cmp(const TNum& a, const TNum& b, State s, bool tolerant);
   bool final_rec(T prog, State s, int depth);
   // not_final: the caller has found Final(prog, s) false already.
   void turn_rec(T prog, State s, int depth, bool not_final, Turn& out);
@@ -134,9 +198,9 @@ class Engine {
   // (P not final), and of a choice point (engine_solve.cpp).
   void turn_solve(T prog, State s, int depth, Turn& out);
   void turn_choice(T prog, State s, Turn& out);
-  T fluent_key(T t, State s, const Num* start);
-  void collect_thresholds(T f, State s, std::vector<Num>& out);
-  bool linear(T e, State s, Num& a, Num& b);
+  T fluent_key(T t, State s, const TNum* start);
+  void collect_thresholds(T f, State s, std::vector<TNum>& out);
+  bool linear(T e, State s, Num& a, TNum& b);
   void effects(T eff, State s, std::vector<std::pair<T, T>>& upd);
 
   // The domain's action declaration for (name, arity), through a small
@@ -172,6 +236,19 @@ class Engine {
 
   const domain::Domain& d_;
   const BeliefView* belief_ = nullptr;
+  bool rel_ = false;
+  Validity valid_;
+  Num valid_now_;
+  ast::Sym now_sym_ = ast::sym("$now");
+  struct ShiftKey {
+    T prog;
+    Num delta;
+    bool operator==(const ShiftKey& o) const { return prog == o.prog && delta.identical(o.delta); }
+  };
+  struct ShiftHash {
+    size_t operator()(const ShiftKey& k) const { return std::hash<const void*>()(k.prog) ^ (k.delta.hash() * 31); }
+  };
+  std::unordered_map<ShiftKey, T, ShiftHash> shift_cache_;
   std::unordered_map<T, T> call_cache_;
   // Expansions of prelude procedures, per call and calling statement: their
   // statements are located at the user's call.

@@ -10,6 +10,7 @@ namespace pg::semantics {
 using ast::show;
 
 void Engine::turn_solve(T p, State s, int depth, Turn& r) {
+  if (rel_) throw RelativeFallback{};  // horizon ends are absolute times
   const ast::Names& n = ast::names();
   if (p->op == Op::Solve) {
     Num h = number_value(p->arg(1), s);

@@ -13,13 +13,13 @@ using namespace detail;
 
 // ---------------------------------------------------------------- values
 
-T Engine::fluent_key(T t, State s, const Num* start) {
+T Engine::fluent_key(T t, State s, const TNum* start) {
   if (t->is_atom()) return t;
   ast::ArgBuf outbuf(t->arity);
   T* out = outbuf.data();
   bool changed = false;
   for (uint32_t i = 0; i < t->arity; ++i) {
-    out[i] = value_at(t->arg(i), s, start);
+    out[i] = value_abs(t->arg(i), s, start);
     changed = changed || out[i] != t->arg(i);
   }
   return changed ? ast::compound(t->name, std::span<const T>(out, t->arity)) : t;
@@ -29,7 +29,19 @@ T Engine::fluent_key(T t, State s, const Num* start) {
 // command line or the REPL) is the context of its own mistakes.
 T Engine::value(T t, State s) {
   Context here(*this, t);
+  return value_abs(t, s, nullptr);
+}
+
+T Engine::value_rel(T t, State s) {
+  Context here(*this, t);
   return value_at(t, s, nullptr);
+}
+
+T Engine::value_abs(T t, State s, const TNum* start) {
+  T v = value_at(t, s, start);
+  if (!is_now(v)) return v;
+  depends_on_now();
+  return ast::number(s->start + v->arg(0)->num);
 }
 bool Engine::holds(T f, State s) {
   Context here(*this, f);
@@ -38,50 +50,65 @@ bool Engine::holds(T f, State s) {
 
 Num Engine::number_value(T t, State s) {
   Context here(*this, t);
-  T v = value_at(t, s, nullptr);
+  T v = value_abs(t, s, nullptr);
   if (!v->is_num()) fail(t, "expected a number, but '" + show(t) + "' is '" + show(v) + "'");
   return v->num;
 }
 
-bool Engine::eval_num(T t, State s, const Num* start, Num& out) {
+bool Engine::eval_num(T t, State s, const TNum* start, Num& out) {
+  TNum r;
+  if (!eval_tnum(t, s, start, r)) return false;
+  if (!r.c.is_zero()) depends_on_now();
+  out = abs_of(r, s);
+  return true;
+}
+
+bool Engine::eval_tnum(T t, State s, const TNum* start, TNum& out) {
   if (t->kind == Kind::Number) {
-    out = t->num;
+    out = TNum{Num(0), t->num};
+    return true;
+  }
+  if (is_now(t)) {
+    out = TNum{Num(1), t->arg(0)->num};
     return true;
   }
   switch (t->op) {
     case Op::Start:
-      out = start ? *start : s->start;
+      out = now_of(s, start);
       return true;
     case Op::Add:
     case Op::Sub:
     case Op::Mul:
     case Op::Div: {
-      Num a, b;
-      if (!eval_num(t->arg(0), s, start, a) || !eval_num(t->arg(1), s, start, b)) return false;
-      if (t->op == Op::Add) out = a + b;
-      else if (t->op == Op::Sub) out = a - b;
-      else if (t->op == Op::Mul) out = a * b;
-      else if (b.is_zero()) return false;
-      else out = a / b;
+      TNum a, b;
+      if (!eval_tnum(t->arg(0), s, start, a) || !eval_tnum(t->arg(1), s, start, b)) return false;
+      if (t->op == Op::Add) out = t_add(a, b, s, false);
+      else if (t->op == Op::Sub) out = t_add(a, b, s, true);
+      else if (t->op == Op::Mul) out = t_mul(a, b, s);
+      else return t_div(a, b, s, out);
       return true;
     }
     case Op::Minus: {
-      Num a;
-      if (!eval_num(t->arg(0), s, start, a)) return false;
-      out = -a;
+      TNum a;
+      if (!eval_tnum(t->arg(0), s, start, a)) return false;
+      out = t_neg(a);
       return true;
     }
     default: {
       if (t->kind != Kind::Atom && t->kind != Kind::Compound) return false;
       T v = value_at(t, s, start);
+      if (is_now(v)) {
+        out = TNum{Num(1), v->arg(0)->num};
+        return true;
+      }
       if (!v->is_num()) return false;
-      out = v->num;
+      out = TNum{Num(0), v->num};
       return true;
     }
   }
 }
 
-T Engine::value_at(T t, State s, const Num* start) {
+T Engine::value_at(T t, State s, const TNum* start) {
   switch (t->kind) {
     case Kind::Number:
     case Kind::String:
@@ -92,9 +119,10 @@ T Engine::value_at(T t, State s, const Num* start) {
     case Kind::Compound:
       break;
   }
+  if (is_now(t)) return t;
   switch (t->op) {
     case Op::Start:
-      return ast::number(start ? *start : s->start);
+      return term_of(now_of(s, start), s);
     case Op::Nil:
     case Op::True:
     case Op::False:
@@ -103,12 +131,13 @@ T Engine::value_at(T t, State s, const Num* start) {
     case Op::Sub:
     case Op::Mul:
     case Op::Div: {
-      Num r;
-      if (eval_num(t, s, start, r)) {
-        if (r.is_nan()) fail(t, "arithmetic in '" + show(t) + "' has no defined value (NaN, e.g. inf - inf)");
-        return ast::number(r);
+      TNum r;
+      if (eval_tnum(t, s, start, r)) {
+        if (r.c.is_zero() && r.k.is_nan())
+          fail(t, "arithmetic in '" + show(t) + "' has no defined value (NaN, e.g. inf - inf)");
+        return term_of(r, s);
       }
-      T a = value_at(t->arg(0), s, start), b = value_at(t->arg(1), s, start);
+      T a = value_abs(t->arg(0), s, start), b = value_abs(t->arg(1), s, start);
       if (!a->is_num() || !b->is_num())
         fail(t, "arithmetic on a non-number in '" + show(t) + "' ('" + show(a) + "', '" + show(b) + "')");
       if (t->op == Op::Add) return ast::number(a->num + b->num);
@@ -118,9 +147,9 @@ T Engine::value_at(T t, State s, const Num* start) {
       return ast::number(a->num / b->num);
     }
     case Op::Minus: {
-      Num r;
-      if (eval_num(t, s, start, r)) return ast::number(r);
-      T a = value_at(t->arg(0), s, start);
+      TNum r;
+      if (eval_tnum(t, s, start, r)) return term_of(r, s);
+      T a = value_abs(t->arg(0), s, start);
       if (!a->is_num()) fail(t, "arithmetic on a non-number in '" + show(t) + "'");
       return ast::number(-a->num);
     }
@@ -133,7 +162,7 @@ T Engine::value_at(T t, State s, const Num* start) {
     case Op::Cons: {
       std::vector<T> el;
       if (!ast::list_elems(t, el)) return t;
-      for (auto& e : el) e = value_at(e, s, start);
+      for (auto& e : el) e = value_abs(e, s, start);
       return ast::list(el);
     }
     default:
@@ -145,7 +174,7 @@ T Engine::value_at(T t, State s, const Num* start) {
   return fluent_key(t, s, start);  // a constructor term: arguments evaluated
 }
 
-bool Engine::holds_at(T f, State s, const Num* start) {
+bool Engine::holds_at(T f, State s, const TNum* start) {
   switch (f->kind) {
     case Kind::Var:
       fail(f, "unbound variable '" + ast::sym_name(f->name) + "'");
@@ -176,28 +205,28 @@ bool Engine::holds_at(T f, State s, const Num* start) {
       return holds_at(f->arg(0), s, start) == holds_at(f->arg(1), s, start);
     case Op::Eq:
     case Op::Neq: {
-      Num x, y;
-      bool eq = numeric_expr(f->arg(0)) && numeric_expr(f->arg(1)) && eval_num(f->arg(0), s, start, x) &&
-                        eval_num(f->arg(1), s, start, y)
-                    ? support::compare_values(x, y) == 0
-                    : values_equal(value_at(f->arg(0), s, start), value_at(f->arg(1), s, start));
+      TNum x, y;
+      bool eq = numeric_expr(f->arg(0)) && numeric_expr(f->arg(1)) && eval_tnum(f->arg(0), s, start, x) &&
+                        eval_tnum(f->arg(1), s, start, y)
+                    ? t_cmp(x, y, s, true) == 0
+                    : values_equal(value_abs(f->arg(0), s, start), value_abs(f->arg(1), s, start));
       return f->op == Op::Eq ? eq : !eq;
     }
     case Op::Lt:
     case Op::Le:
     case Op::Gt:
     case Op::Ge: {
-      Num x, y;
-      if (eval_num(f->arg(0), s, start, x) && eval_num(f->arg(1), s, start, y)) {
-        if (x.is_nan() || y.is_nan())
+      TNum x, y;
+      if (eval_tnum(f->arg(0), s, start, x) && eval_tnum(f->arg(1), s, start, y)) {
+        if ((x.c.is_zero() && x.k.is_nan()) || (y.c.is_zero() && y.k.is_nan()))
           fail(f, "cannot compare an undefined number (NaN) in '" + show(f) + "'");
-        int c = support::compare_values(x, y);
+        int c = t_cmp(x, y, s, true);
         if (f->op == Op::Lt) return c < 0;
         if (f->op == Op::Le) return c <= 0;
         if (f->op == Op::Gt) return c > 0;
         return c >= 0;
       }
-      T a = value_at(f->arg(0), s, start), b = value_at(f->arg(1), s, start);
+      T a = value_abs(f->arg(0), s, start), b = value_abs(f->arg(1), s, start);
       if (!a->is_num() || !b->is_num())
         fail(f, "cannot compare non-numbers in '" + show(f) + "' ('" + show(a) + "', '" + show(b) + "')");
       int c = support::compare_values(a->num, b->num);
@@ -234,7 +263,7 @@ bool Engine::holds_at(T f, State s, const Num* start) {
       if (b->op != Op::Colon || !b->arg(0)->is_var()) fail(f, "expected some(X : Domain, F) in '" + show(f) + "'");
       auto elems = d_.domain_elems(b->arg(1));
       if (!elems) {
-        T dv = value_at(b->arg(1), s, start);
+        T dv = value_abs(b->arg(1), s, start);
         elems = d_.domain_elems(dv);
         if (!elems) fail(b->arg(1), "unknown domain '" + show(b->arg(1)) + "'");
       }
@@ -248,7 +277,7 @@ bool Engine::holds_at(T f, State s, const Num* start) {
     case Op::BTest: {
       if (!belief_) fail(f, "'btest' needs a belief state: use it in a program given to 'run' or in a closed-loop projection");
       Num p = belief_->bel(f->arg(0));
-      T v = value_at(f->arg(1), s, start);
+      T v = value_abs(f->arg(1), s, start);
       if (!v->is_num()) fail(f, "btest(F, P) needs a number P, got '" + show(v) + "'");
       return support::compare_values(p, v->num) == 0;
     }

@@ -47,7 +47,7 @@ bool Engine::final_rec(T p, State s, int depth) {
       while (body->op == Op::Cons) body = body->arg(0);
       if (body->op == Op::Test || body->op == Op::Prob || is_action(body)) return false;
       T b = p->arg(0);
-      T v = value(b->arg(1), s);
+      T v = value_rel(b->arg(1), s);
       return final_rec(ast::subst1(p->arg(1), b->arg(0)->name, v), s, depth + 1);
     }
     case Op::Foreach: {
@@ -90,7 +90,7 @@ void Engine::prints_of(T p, State s, std::vector<T>& out) {
     case Op::Let: {
       T b = p->arg(0);
       if (b->op != Op::Eq || !b->arg(0)->is_var()) return;
-      prints_of(ast::subst1(p->arg(1), b->arg(0)->name, value(b->arg(1), s)), s, out);
+      prints_of(ast::subst1(p->arg(1), b->arg(0)->name, value_rel(b->arg(1), s)), s, out);
       return;
     }
     case Op::Foreach: {
@@ -153,7 +153,7 @@ void Engine::turn_rec(T p, State s, int depth, bool not_final, Turn& r) {
         r.br[0] = Branch{Num(1), n.t_nil, s, nullptr};
       } else {
         r.kind = TurnKind::Wait;
-        r.wake = wake(p->arg(0), s);
+        r.wake = wake(p->arg(0), s, &r.wake_c);
       }
       return;
     }
@@ -229,7 +229,7 @@ void Engine::turn_rec(T p, State s, int depth, bool not_final, Turn& r) {
     case Op::Let: {
       T b = p->arg(0);
       if (b->op != Op::Eq || !b->arg(0)->is_var()) fail(p, "expected let(X = Expression, Program)");
-      T v = value(b->arg(1), s);
+      T v = value_rel(b->arg(1), s);
       r.kind = TurnKind::Silent;
       r.prog = ast::subst1(p->arg(1), b->arg(0)->name, v);
       return;
@@ -288,6 +288,7 @@ void Engine::turn_rec(T p, State s, int depth, bool not_final, Turn& r) {
           break;
       }
       std::optional<Num> wake_a = r.wake;
+      Num wake_ca = r.wake_c;
       r = Turn{};
       // Final(withPol(A,B)) = Final(B) was found false above.
       turn_rec(b, s, depth + 1, p->op == Op::WithPol, r);
@@ -311,9 +312,15 @@ void Engine::turn_rec(T p, State s, int depth, bool not_final, Turn& r) {
           break;
       }
       if (wake_a && r.wake) {
-        r.wake = std::min(*wake_a, *r.wake, [](const Num& x, const Num& y) { return x < y; });
+        // The earlier of the two (the first on a tie), compared as numbers
+        // linear in now so that relative mode knows when the answer holds.
+        TNum x{wake_ca, *wake_a - wake_ca * s->start}, y{r.wake_c, *r.wake - r.wake_c * s->start};
+        if (t_cmp(y, x, s, false) < 0) return;
+        r.wake = wake_a;
+        r.wake_c = wake_ca;
       } else if (wake_a) {
         r.wake = wake_a;
+        r.wake_c = wake_ca;
       }
       return;
     }

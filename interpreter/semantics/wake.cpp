@@ -13,60 +13,75 @@ using namespace detail;
 
 // ---------------------------------------------------------------- wake times
 
-bool Engine::linear(T e, State s, Num& a, Num& b) {
+// e as a * start + b, where start is the time tested (LANGUAGE.md §4, Time)
+// and b a number linear in the configuration's own time (relative mode).
+bool Engine::linear(T e, State s, Num& a, TNum& b) {
   switch (e->op) {
     case Op::Start:
       a = Num(1);
-      b = Num(0);
+      b = TNum{Num(0), Num(0)};
       return true;
     case Op::Add:
     case Op::Sub: {
-      Num a1, b1, a2, b2;
+      Num a1, a2;
+      TNum b1, b2;
       if (!linear(e->arg(0), s, a1, b1) || !linear(e->arg(1), s, a2, b2)) return false;
       if (e->op == Op::Add) {
         a = a1 + a2;
-        b = b1 + b2;
+        b = t_add(b1, b2, s, false);
       } else {
         a = a1 - a2;
-        b = b1 - b2;
+        b = t_add(b1, b2, s, true);
       }
       return true;
     }
     case Op::Minus: {
-      Num a1, b1;
+      Num a1;
+      TNum b1;
       if (!linear(e->arg(0), s, a1, b1)) return false;
       a = -a1;
-      b = -b1;
+      b = t_neg(b1);
       return true;
     }
     case Op::Mul: {
-      Num a1, b1, a2, b2;
+      Num a1, a2;
+      TNum b1, b2;
       if (!linear(e->arg(0), s, a1, b1) || !linear(e->arg(1), s, a2, b2)) return false;
       if (!a1.is_zero() && !a2.is_zero()) fail(e, "cannot compute a wake time: '" + show(e) + "' is not linear in 'start'");
-      a = a1 * b2 + a2 * b1;
-      b = b1 * b2;
+      // A coefficient of start times a relative constant would depend on now.
+      if (!a1.is_zero() && !b2.c.is_zero()) depends_on_now();
+      if (!a2.is_zero() && !b1.c.is_zero()) depends_on_now();
+      a = a1 * abs_of(b2, s) + a2 * abs_of(b1, s);
+      b = t_mul(b1, b2, s);
       return true;
     }
     case Op::Div: {
-      Num a1, b1, a2, b2;
+      Num a1, a2;
+      TNum b1, b2;
       if (!linear(e->arg(0), s, a1, b1) || !linear(e->arg(1), s, a2, b2)) return false;
       if (!a2.is_zero()) fail(e, "cannot compute a wake time: '" + show(e) + "' divides by an expression of 'start'");
-      if (b2.is_zero()) fail(e, "division by zero in '" + show(e) + "'");
-      a = a1 / b2;
-      b = b1 / b2;
+      if (!b2.c.is_zero()) depends_on_now();
+      Num d = abs_of(b2, s);
+      if (d.is_zero()) fail(e, "division by zero in '" + show(e) + "'");
+      a = a1 / d;
+      if (!t_div(b1, TNum{Num(0), d}, s, b)) fail(e, "division by zero in '" + show(e) + "'");
       return true;
     }
     default: {
       T v = value_at(e, s, nullptr);
-      if (!v->is_num()) return false;
       a = Num(0);
-      b = v->num;
+      if (is_now(v)) {
+        b = TNum{Num(1), v->arg(0)->num};
+        return true;
+      }
+      if (!v->is_num()) return false;
+      b = TNum{Num(0), v->num};
       return true;
     }
   }
 }
 
-void Engine::collect_thresholds(T f, State s, std::vector<Num>& out) {
+void Engine::collect_thresholds(T f, State s, std::vector<TNum>& out) {
   if (f->kind != Kind::Compound) return;
   switch (f->op) {
     case Op::Eq:
@@ -75,11 +90,15 @@ void Engine::collect_thresholds(T f, State s, std::vector<Num>& out) {
     case Op::Le:
     case Op::Gt:
     case Op::Ge: {
-      Num a1, b1, a2, b2;
+      Num a1, a2;
+      TNum b1, b2;
       if (!linear(f->arg(0), s, a1, b1) || !linear(f->arg(1), s, a2, b2)) return;
-      Num a = a1 - a2, b = b1 - b2;
+      Num a = a1 - a2;
+      TNum b = t_add(b1, b2, s, true);
       if (a.is_zero()) return;
-      out.push_back(-b / a);
+      TNum th;
+      t_div(t_neg(b), TNum{Num(0), a}, s, th);
+      out.push_back(th);
       return;
     }
     case Op::Some:
@@ -104,29 +123,37 @@ void Engine::collect_thresholds(T f, State s, std::vector<Num>& out) {
   }
 }
 
-std::optional<Num> Engine::wake(T f, State s) {
-  std::vector<Num> th;
+std::optional<Num> Engine::wake(T f, State s, Num* coef) {
+  std::vector<TNum> th;
   collect_thresholds(f, s, th);
-  const Num now = s->start;
+  const TNum now = now_of(s, nullptr);
   // Thresholds at or before now, and infinite or undefined ones (an overflow):
   // a test that could hold only at infinity never wakes.
   th.erase(std::remove_if(th.begin(), th.end(),
-                          [&](const Num& x) { return x.is_nan() || !std::isfinite(x.to_double()) || x <= now; }),
+                          [&](const TNum& x) {
+                            Num v = abs_of(x, s);
+                            return v.is_nan() || !std::isfinite(v.to_double()) || t_cmp(x, now, s, false) <= 0;
+                          }),
            th.end());
-  std::sort(th.begin(), th.end(), [](const Num& a, const Num& b) { return a < b; });
-  th.erase(std::unique(th.begin(), th.end(), [](const Num& a, const Num& b) { return a == b; }), th.end());
-  auto open_error = [&](const Num& from) {
-    fail(f, "'" + show(f) + "' becomes true only after " + from.to_string() +
+  std::sort(th.begin(), th.end(), [&](const TNum& a, const TNum& b) { return t_cmp(a, b, s, false) < 0; });
+  th.erase(std::unique(th.begin(), th.end(), [&](const TNum& a, const TNum& b) { return t_cmp(a, b, s, false) == 0; }),
+           th.end());
+  auto open_error = [&](const TNum& from) {
+    fail(f, "'" + show(f) + "' becomes true only after " + abs_of(from, s).to_string() +
                 " (an open interval), so it has no earliest wake time; use '>=' or '=<' instead of '>' or '<'");
   };
-  Num prev = now;
-  for (const Num& t : th) {
-    Num mid = (prev + t) / Num(2);
+  TNum prev = now;
+  for (const TNum& t : th) {
+    TNum mid;
+    t_div(t_add(prev, t, s, false), TNum{Num(0), Num(2)}, s, mid);
     if (holds_at(f, s, &mid)) open_error(prev);
-    if (holds_at(f, s, &t)) return t;
+    if (holds_at(f, s, &t)) {
+      if (coef) *coef = t.c;
+      return abs_of(t, s);
+    }
     prev = t;
   }
-  Num after = prev + Num(1);
+  TNum after = t_add(prev, TNum{Num(0), Num(1)}, s, false);
   if (holds_at(f, s, &after)) open_error(prev);
   return std::nullopt;
 }
