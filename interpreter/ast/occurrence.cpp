@@ -26,9 +26,16 @@ bool is_statement_op(Op op) {
     case Op::Test: case Op::If: case Op::While: case Op::Prob: case Op::Let: case Op::Foreach:
     case Op::WithPol: case Op::Conc: case Op::Solve: case Op::Ndet: case Op::PickBest:
       return true;
-    default:
-      return false;
+    case Op::User: case Op::Nil: case Op::Cons: case Op::Print: case Op::Solving: case Op::True:
+    case Op::False: case Op::And: case Op::Or: case Op::Neg: case Op::Implies: case Op::Equiv:
+    case Op::Eq: case Op::Neq: case Op::Lt: case Op::Le: case Op::Gt: case Op::Ge: case Op::Some:
+    case Op::All: case Op::Bel: case Op::BTest: case Op::Add: case Op::Sub: case Op::Mul:
+    case Op::Div: case Op::Minus: case Op::Colon: case Op::Assign: case Op::Start: case Op::Reg:
+    case Op::Send: case Op::Reply: case Op::TUpdate: case Op::TossHead: case Op::TossTail:
+    case Op::SetF: case Op::ClipF: case Op::AssignF:
+      break;
   }
+  return false;
 }
 
 uint32_t new_occurrence(support::Loc loc) {

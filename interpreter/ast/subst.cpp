@@ -67,7 +67,15 @@ T rec(T t, std::span<const Binding> b) {
       case Op::Sub: return number(a - c);
       case Op::Mul: return number(a * c);
       case Op::Div: if (!c.is_zero()) return number(a / c); break;
-      default: break;
+      case Op::User: case Op::Nil: case Op::Cons: case Op::Test: case Op::If: case Op::While:
+      case Op::Prob: case Op::WithPol: case Op::Conc: case Op::Let: case Op::Foreach:
+      case Op::Print: case Op::Solve: case Op::Solving: case Op::Ndet: case Op::PickBest:
+      case Op::True: case Op::False: case Op::And: case Op::Or: case Op::Neg: case Op::Implies:
+      case Op::Equiv: case Op::Eq: case Op::Neq: case Op::Lt: case Op::Le: case Op::Gt:
+      case Op::Ge: case Op::Some: case Op::All: case Op::Bel: case Op::BTest: case Op::Minus:
+      case Op::Colon: case Op::Assign: case Op::Start: case Op::Reg: case Op::Send: case Op::Reply:
+      case Op::TUpdate: case Op::TossHead: case Op::TossTail: case Op::SetF: case Op::ClipF:
+      case Op::AssignF: break;
     }
   }
   if (t->arity == 1 && t->op == Op::Minus && out[0]->is_num()) return number(-out[0]->num);
@@ -94,9 +102,17 @@ T fold(T t) {
     case Op::Minus:
       if (t->arg(0)->is_num()) return number(-t->arg(0)->num);
       return t;
-    default:
-      return t;
+    case Op::User: case Op::Nil: case Op::Cons: case Op::Test: case Op::If: case Op::While:
+    case Op::Prob: case Op::WithPol: case Op::Conc: case Op::Let: case Op::Foreach: case Op::Print:
+    case Op::Solve: case Op::Solving: case Op::Ndet: case Op::PickBest: case Op::True:
+    case Op::False: case Op::And: case Op::Or: case Op::Neg: case Op::Implies: case Op::Equiv:
+    case Op::Eq: case Op::Neq: case Op::Lt: case Op::Le: case Op::Gt: case Op::Ge: case Op::Some:
+    case Op::All: case Op::Bel: case Op::BTest: case Op::Colon: case Op::Assign: case Op::Start:
+    case Op::Reg: case Op::Send: case Op::Reply: case Op::TUpdate: case Op::TossHead:
+    case Op::TossTail: case Op::SetF: case Op::ClipF: case Op::AssignF:
+      break;
   }
+  return t;
 }
 
 T subst(T t, std::span<const Binding> b) {

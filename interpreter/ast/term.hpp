@@ -1,6 +1,11 @@
 // Core terms: immutable, hash-consed (interned) Prolog-style terms. Programs,
 // formulas, values and states' keys are all terms. Two equal terms are the
 // same pointer, so remaining programs compare and hash in O(1).
+//
+// One concept per file: names in term_symbols.cpp, the intern table and the
+// constructors in term_interning.cpp, collection and private generations in
+// term_collection.cpp, source locations in term_locations.cpp (the storage
+// that interning and collection share: term_table.hpp, internal).
 #pragma once
 #include <cstdint>
 #include <span>
@@ -16,7 +21,7 @@ namespace pg::ast {
 using support::Num;
 using Sym = uint32_t;
 
-// Interns a name; equal names give equal ids. Thread-safe.
+// Interns a name; equal names give equal ids. Thread-safe (ast/term_symbols.cpp).
 Sym sym(std::string_view name);
 // The text of an interned name.
 const std::string& sym_name(Sym s);
@@ -52,9 +57,19 @@ inline bool is_formula_op(Op op) {
     case Op::Eq: case Op::Neq: case Op::Lt: case Op::Le: case Op::Gt: case Op::Ge:
     case Op::Some: case Op::All: case Op::BTest:
       return true;
-    default:
+    case Op::User:
+    case Op::Nil: case Op::Cons: case Op::Test: case Op::If: case Op::While: case Op::Prob: case Op::WithPol:
+    case Op::Conc: case Op::Let: case Op::Foreach: case Op::Print:
+    case Op::Solve: case Op::Solving: case Op::Ndet: case Op::PickBest:
+    case Op::True: case Op::False: case Op::Bel:
+    case Op::Add: case Op::Sub: case Op::Mul: case Op::Div: case Op::Minus:
+    case Op::Colon: case Op::Assign:
+    case Op::Start: case Op::Reg:
+    case Op::Send: case Op::Reply: case Op::TUpdate: case Op::TossHead: case Op::TossTail:
+    case Op::SetF: case Op::ClipF: case Op::AssignF:
       return false;
   }
+  return false;
 }
 
 struct Node;
@@ -133,8 +148,8 @@ size_t interned_count();
 // domain, the parsed program, everything created before the scope) are never
 // freed. A freed term's slot is reused for a new term with a new id.
 namespace gc {
-// Opens a scope; false (and nothing happens) when one is already open or
-// threads are enabled. close() makes the remaining young terms permanent.
+// Opens a scope; false (and nothing happens) when one is already open.
+// close() makes the remaining young terms permanent.
 bool open();
 void close();
 bool is_open();

@@ -25,9 +25,16 @@ bool Engine::is_action(T t) const {
     case Op::ClipF:
     case Op::AssignF:
       return true;
-    default:
-      return action_of(t->name, t->arity) != nullptr;
+    case Op::User: case Op::Nil: case Op::Cons: case Op::Test: case Op::If: case Op::While:
+    case Op::Prob: case Op::WithPol: case Op::Conc: case Op::Let: case Op::Foreach: case Op::Print:
+    case Op::Solve: case Op::Solving: case Op::Ndet: case Op::PickBest: case Op::True:
+    case Op::False: case Op::And: case Op::Or: case Op::Neg: case Op::Implies: case Op::Equiv:
+    case Op::Eq: case Op::Neq: case Op::Lt: case Op::Le: case Op::Gt: case Op::Ge: case Op::Some:
+    case Op::All: case Op::Bel: case Op::BTest: case Op::Add: case Op::Sub: case Op::Mul:
+    case Op::Div: case Op::Minus: case Op::Colon: case Op::Assign: case Op::Start: case Op::Reg:
+      break;
   }
+  return action_of(t->name, t->arity) != nullptr;
 }
 
 T Engine::ground_action(T a, State s) {
@@ -48,20 +55,7 @@ T Engine::ground_action(T a, State s) {
 }
 
 bool Engine::poss(T g, State s) {
-  switch (g->op) {
-    case Op::TUpdate:  // moving time back is an error in apply(), not a block
-      return true;
-    case Op::Send:
-    case Op::Reply:
-    case Op::TossHead:
-    case Op::TossTail:
-    case Op::SetF:
-    case Op::ClipF:
-    case Op::AssignF:
-      break;
-    default:
-      break;
-  }
+  if (g->op == Op::TUpdate) return true;  // moving time back is an error in apply(), not a block
   auto it = d_.poss.find(domain::sig(g->name, g->arity));
   if (it == d_.poss.end() || it->second.empty()) return true;
   for (auto& p : it->second) {
@@ -132,7 +126,13 @@ State Engine::apply(T g, State s) {
       return with_updates(d_, s, {{g->arg(0), names().t_false}});
     case Op::AssignF:
       return with_updates(d_, s, {{g->arg(0), g->arg(1)}});
-    default:
+    case Op::User: case Op::Nil: case Op::Cons: case Op::Test: case Op::If: case Op::While:
+    case Op::Prob: case Op::WithPol: case Op::Conc: case Op::Let: case Op::Foreach: case Op::Print:
+    case Op::Solve: case Op::Solving: case Op::Ndet: case Op::PickBest: case Op::True:
+    case Op::False: case Op::And: case Op::Or: case Op::Neg: case Op::Implies: case Op::Equiv:
+    case Op::Eq: case Op::Neq: case Op::Lt: case Op::Le: case Op::Gt: case Op::Ge: case Op::Some:
+    case Op::All: case Op::Bel: case Op::BTest: case Op::Add: case Op::Sub: case Op::Mul:
+    case Op::Div: case Op::Minus: case Op::Colon: case Op::Assign: case Op::Start: case Op::Reg:
       break;
   }
   const domain::ActionDecl* ad = action_of(g->name, g->arity);

@@ -42,9 +42,17 @@ inline bool numeric_expr(T t) {
   switch (t->op) {
     case Op::Start: case Op::Add: case Op::Sub: case Op::Mul: case Op::Div: case Op::Minus:
       return true;
-    default:
-      return t->kind == Kind::Number;
+    case Op::User: case Op::Nil: case Op::Cons: case Op::Test: case Op::If: case Op::While:
+    case Op::Prob: case Op::WithPol: case Op::Conc: case Op::Let: case Op::Foreach: case Op::Print:
+    case Op::Solve: case Op::Solving: case Op::Ndet: case Op::PickBest: case Op::True:
+    case Op::False: case Op::And: case Op::Or: case Op::Neg: case Op::Implies: case Op::Equiv:
+    case Op::Eq: case Op::Neq: case Op::Lt: case Op::Le: case Op::Gt: case Op::Ge: case Op::Some:
+    case Op::All: case Op::Bel: case Op::BTest: case Op::Colon: case Op::Assign: case Op::Reg:
+    case Op::Send: case Op::Reply: case Op::TUpdate: case Op::TossHead: case Op::TossTail:
+    case Op::SetF: case Op::ClipF: case Op::AssignF:
+      break;
   }
+  return t->kind == Kind::Number;
 }
 
 inline bool values_equal(T a, T b) {

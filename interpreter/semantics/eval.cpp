@@ -71,14 +71,21 @@ bool Engine::eval_num(T t, State s, const Num* start, Num& out) {
       out = -a;
       return true;
     }
-    default: {
-      if (t->kind != Kind::Atom && t->kind != Kind::Compound) return false;
-      T v = value_at(t, s, start);
-      if (!v->is_num()) return false;
-      out = v->num;
-      return true;
-    }
+    case Op::User: case Op::Nil: case Op::Cons: case Op::Test: case Op::If: case Op::While:
+    case Op::Prob: case Op::WithPol: case Op::Conc: case Op::Let: case Op::Foreach: case Op::Print:
+    case Op::Solve: case Op::Solving: case Op::Ndet: case Op::PickBest: case Op::True:
+    case Op::False: case Op::And: case Op::Or: case Op::Neg: case Op::Implies: case Op::Equiv:
+    case Op::Eq: case Op::Neq: case Op::Lt: case Op::Le: case Op::Gt: case Op::Ge: case Op::Some:
+    case Op::All: case Op::Bel: case Op::BTest: case Op::Colon: case Op::Assign: case Op::Reg:
+    case Op::Send: case Op::Reply: case Op::TUpdate: case Op::TossHead: case Op::TossTail:
+    case Op::SetF: case Op::ClipF: case Op::AssignF:
+      break;
   }
+  if (t->kind != Kind::Atom && t->kind != Kind::Compound) return false;
+  T v = value_at(t, s, start);
+  if (!v->is_num()) return false;
+  out = v->num;
+  return true;
 }
 
 T Engine::value_at(T t, State s, const Num* start) {
@@ -136,7 +143,13 @@ T Engine::value_at(T t, State s, const Num* start) {
       for (auto& e : el) e = value_at(e, s, start);
       return ast::list(el);
     }
-    default:
+    case Op::User: case Op::Test: case Op::If: case Op::While: case Op::Prob: case Op::WithPol:
+    case Op::Conc: case Op::Let: case Op::Foreach: case Op::Print: case Op::Solve:
+    case Op::Solving: case Op::Ndet: case Op::PickBest: case Op::And: case Op::Or: case Op::Neg:
+    case Op::Implies: case Op::Equiv: case Op::Eq: case Op::Neq: case Op::Lt: case Op::Le:
+    case Op::Gt: case Op::Ge: case Op::Some: case Op::All: case Op::BTest: case Op::Colon:
+    case Op::Assign: case Op::Send: case Op::Reply: case Op::TUpdate: case Op::TossHead:
+    case Op::TossTail: case Op::SetF: case Op::ClipF: case Op::AssignF:
       if (ast::is_formula_op(t->op)) return bool_atom(holds_at(t, s, start));
       break;
   }
@@ -152,7 +165,7 @@ bool Engine::holds_at(T f, State s, const Num* start) {
     case Kind::Number:
     case Kind::String:
       fail(f, "'" + show(f) + "' is not a formula");
-    default:
+    case Kind::Atom: case Kind::Compound:
       break;
   }
   switch (f->op) {
@@ -252,7 +265,12 @@ bool Engine::holds_at(T f, State s, const Num* start) {
       if (!v->is_num()) fail(f, "btest(F, P) needs a number P, got '" + show(v) + "'");
       return support::compare_values(p, v->num) == 0;
     }
-    default:
+    case Op::User: case Op::Nil: case Op::Cons: case Op::Test: case Op::If: case Op::While:
+    case Op::Prob: case Op::WithPol: case Op::Conc: case Op::Let: case Op::Foreach: case Op::Print:
+    case Op::Solve: case Op::Solving: case Op::Ndet: case Op::PickBest: case Op::Bel: case Op::Add:
+    case Op::Sub: case Op::Mul: case Op::Div: case Op::Minus: case Op::Colon: case Op::Assign:
+    case Op::Start: case Op::Reg: case Op::Send: case Op::Reply: case Op::TUpdate:
+    case Op::TossHead: case Op::TossTail: case Op::SetF: case Op::ClipF: case Op::AssignF:
       break;
   }
   T v = value_at(f, s, start);

@@ -61,7 +61,12 @@ bool Engine::final_rec(T p, State s, int depth) {
     case Op::Test:
     case Op::Prob:
       return false;
-    default:
+    case Op::User: case Op::True: case Op::False: case Op::And: case Op::Or: case Op::Neg:
+    case Op::Implies: case Op::Equiv: case Op::Eq: case Op::Neq: case Op::Lt: case Op::Le:
+    case Op::Gt: case Op::Ge: case Op::Some: case Op::All: case Op::Bel: case Op::BTest:
+    case Op::Add: case Op::Sub: case Op::Mul: case Op::Div: case Op::Minus: case Op::Colon:
+    case Op::Assign: case Op::Start: case Op::Reg: case Op::Send: case Op::Reply: case Op::TUpdate:
+    case Op::TossHead: case Op::TossTail: case Op::SetF: case Op::ClipF: case Op::AssignF:
       break;
   }
   if (!(p->is_atom() || p->is_compound())) fail(p, "'" + show(p) + "' is not a program");
@@ -117,7 +122,12 @@ void Engine::prints_of(T p, State s, std::vector<T>& out) {
     case Op::Ndet:
     case Op::PickBest:
       return;
-    default:
+    case Op::User: case Op::True: case Op::False: case Op::And: case Op::Or: case Op::Neg:
+    case Op::Implies: case Op::Equiv: case Op::Eq: case Op::Neq: case Op::Lt: case Op::Le:
+    case Op::Gt: case Op::Ge: case Op::Some: case Op::All: case Op::Bel: case Op::BTest:
+    case Op::Add: case Op::Sub: case Op::Mul: case Op::Div: case Op::Minus: case Op::Colon:
+    case Op::Assign: case Op::Start: case Op::Reg: case Op::Send: case Op::Reply: case Op::TUpdate:
+    case Op::TossHead: case Op::TossTail: case Op::SetF: case Op::ClipF: case Op::AssignF:
       break;
   }
   if ((p->is_atom() || p->is_compound()) && !is_action(p) && d_.proc(p->name, p->arity))
@@ -317,7 +327,13 @@ void Engine::turn_rec(T p, State s, int depth, bool not_final, Turn& r) {
       }
       return;
     }
-    default:
+    case Op::User: case Op::Nil: case Op::Print: case Op::True: case Op::False: case Op::And:
+    case Op::Or: case Op::Neg: case Op::Implies: case Op::Equiv: case Op::Eq: case Op::Neq:
+    case Op::Lt: case Op::Le: case Op::Gt: case Op::Ge: case Op::Some: case Op::All: case Op::Bel:
+    case Op::BTest: case Op::Add: case Op::Sub: case Op::Mul: case Op::Div: case Op::Minus:
+    case Op::Colon: case Op::Assign: case Op::Start: case Op::Reg: case Op::Send: case Op::Reply:
+    case Op::TUpdate: case Op::TossHead: case Op::TossTail: case Op::SetF: case Op::ClipF:
+    case Op::AssignF:
       break;
   }
   if (!(p->is_atom() || p->is_compound())) fail(p, "'" + show(p) + "' is not a program");

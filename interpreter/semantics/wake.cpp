@@ -56,14 +56,21 @@ bool Engine::linear(T e, State s, Num& a, Num& b) {
       b = b1 / b2;
       return true;
     }
-    default: {
-      T v = value_at(e, s, nullptr);
-      if (!v->is_num()) return false;
-      a = Num(0);
-      b = v->num;
-      return true;
-    }
+    case Op::User: case Op::Nil: case Op::Cons: case Op::Test: case Op::If: case Op::While:
+    case Op::Prob: case Op::WithPol: case Op::Conc: case Op::Let: case Op::Foreach: case Op::Print:
+    case Op::Solve: case Op::Solving: case Op::Ndet: case Op::PickBest: case Op::True:
+    case Op::False: case Op::And: case Op::Or: case Op::Neg: case Op::Implies: case Op::Equiv:
+    case Op::Eq: case Op::Neq: case Op::Lt: case Op::Le: case Op::Gt: case Op::Ge: case Op::Some:
+    case Op::All: case Op::Bel: case Op::BTest: case Op::Colon: case Op::Assign: case Op::Reg:
+    case Op::Send: case Op::Reply: case Op::TUpdate: case Op::TossHead: case Op::TossTail:
+    case Op::SetF: case Op::ClipF: case Op::AssignF:
+      break;
   }
+  T v = value_at(e, s, nullptr);
+  if (!v->is_num()) return false;
+  a = Num(0);
+  b = v->num;
+  return true;
 }
 
 void Engine::collect_thresholds(T f, State s, std::vector<Num>& out) {
@@ -99,7 +106,13 @@ void Engine::collect_thresholds(T f, State s, std::vector<Num>& out) {
     case Op::Equiv:
       for (T a : f->args()) collect_thresholds(a, s, out);
       return;
-    default:
+    case Op::User: case Op::Nil: case Op::Cons: case Op::Test: case Op::If: case Op::While:
+    case Op::Prob: case Op::WithPol: case Op::Conc: case Op::Let: case Op::Foreach: case Op::Print:
+    case Op::Solve: case Op::Solving: case Op::Ndet: case Op::PickBest: case Op::True:
+    case Op::False: case Op::Bel: case Op::BTest: case Op::Add: case Op::Sub: case Op::Mul:
+    case Op::Div: case Op::Minus: case Op::Colon: case Op::Assign: case Op::Start: case Op::Reg:
+    case Op::Send: case Op::Reply: case Op::TUpdate: case Op::TossHead: case Op::TossTail:
+    case Op::SetF: case Op::ClipF: case Op::AssignF:
       return;
   }
 }

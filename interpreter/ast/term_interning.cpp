@@ -1,45 +1,70 @@
+// Interning: the hash-consing table, the constructors of terms, the
+// classification of functors into ops (Node::op) and the frequently used
+// names. Storage is shared with collection (term_table.hpp).
 #include "ast/term.hpp"
-
-#include "support/flat_set.hpp"
-#include "support/generation.hpp"
+#include "ast/term_table.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cstdio>
 #include <cstdlib>
-#include <deque>
 #include <memory>
-#include <mutex>
-#include <unordered_map>
-#include <stdexcept>
-#include <unordered_set>
-
-#if defined(__SANITIZE_ADDRESS__)
-#include <sanitizer/asan_interface.h>
-// Freed nodes are poisoned so that a use of a collected term is reported.
-#define PG_POISON(p, n) ASAN_POISON_MEMORY_REGION((p), (n))
-#define PG_UNPOISON(p, n) ASAN_UNPOISON_MEMORY_REGION((p), (n))
-#else
-#define PG_POISON(p, n) ((void)(p), (void)(n))
-#define PG_UNPOISON(p, n) ((void)(p), (void)(n))
-#endif
 
 namespace pg::ast {
-namespace {
+namespace detail {
 
-// Names are appended under a lock and read without one: they live in
-// fixed chunks that never move.
-constexpr size_t kChunk = 4096, kMaxChunks = 4096;
-struct SymTable {
-  std::mutex m;
-  std::unordered_map<std::string, Sym> ids;
-  std::atomic<std::string*> chunks[kMaxChunks] = {};
-  size_t count = 0;
-};
-SymTable& symtab() {
-  static SymTable* t = new SymTable;
+Node* Store::alloc(Kind kind, Sym name, const Num* num, std::span<const T> a, uint32_t occ, size_t hash, uint64_t id) {
+  Node* slot;
+  if (!free_nodes.empty()) {
+    slot = free_nodes.back();
+    free_nodes.pop_back();
+    PG_UNPOISON(slot, sizeof(Node));
+    *slot = Node{};
+  } else {
+    slot = &nodes.emplace_back();
+  }
+  Node& n = *slot;
+  n.kind = kind;
+  n.name = name;
+  n.occ = occ;
+  if (num) n.num = *num;
+  n.arity = static_cast<uint32_t>(a.size());
+  n.hash = hash;
+  n.id = id;
+  n.ground = kind != Kind::Var;
+  n.depth = 1;
+  if (!a.empty()) {
+    T* block;
+    if (a.size() <= kFreeArity && !free_args[a.size()].empty()) {
+      block = free_args[a.size()].back();
+      free_args[a.size()].pop_back();
+      PG_UNPOISON(block, a.size() * sizeof(T));
+    } else {
+      block = args.alloc(a.size());
+    }
+    for (size_t i = 0; i < a.size(); ++i) {
+      block[i] = a[i];
+      n.ground = n.ground && a[i]->ground;
+      n.depth = std::max(n.depth, a[i]->depth + 1);
+    }
+    n.args_ = block;
+  } else {
+    n.args_ = nullptr;
+  }
+  return slot;
+}
+
+Table& table() {
+  static Table* t = new Table;
   return *t;
 }
+
+constinit thread_local Private* tl_private = nullptr;
+
+}  // namespace detail
+
+using namespace detail;
+
+namespace {
 
 size_t mix(size_t h, size_t v) { return h ^ (v + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2)); }
 
@@ -67,125 +92,6 @@ bool node_matches(const Node* n, const Key& k) {
     if (n->args_[i] != k.args[i]) return false;
   return true;
 }
-
-// Bump allocation of argument arrays (terms live as long as the process).
-struct ArgArena {
-  std::vector<std::unique_ptr<T[]>> blocks;
-  size_t used = 0, cap = 0;
-  T* alloc(size_t n) {
-    if (used + n > cap) {
-      cap = std::max<size_t>(n, 4096);
-      blocks.push_back(std::unique_ptr<T[]>(new T[cap]));  // no zeroing: every slot is written
-      used = 0;
-    }
-    T* p = blocks.back().get() + used;
-    used += n;
-    return p;
-  }
-};
-
-// Storage for interned nodes: the lookup set, the nodes, their argument
-// arrays, and for collection the young nodes (in creation order), freed node
-// slots and freed argument arrays by arity (longer ones are not reused).
-struct Store {
-  support::FlatSet<const Node*> set;
-  std::deque<Node> nodes;
-  ArgArena args;
-  std::vector<Node*> young;
-  std::vector<Node*> free_nodes;
-  static constexpr size_t kFreeArity = 8;
-  std::vector<T*> free_args[kFreeArity + 1];
-
-  Node* alloc(Kind kind, Sym name, const Num* num, std::span<const T> a, uint32_t occ, size_t hash, uint64_t id) {
-    Node* slot;
-    if (!free_nodes.empty()) {
-      slot = free_nodes.back();
-      free_nodes.pop_back();
-      PG_UNPOISON(slot, sizeof(Node));
-      *slot = Node{};
-    } else {
-      slot = &nodes.emplace_back();
-    }
-    Node& n = *slot;
-    n.kind = kind;
-    n.name = name;
-    n.occ = occ;
-    if (num) n.num = *num;
-    n.arity = static_cast<uint32_t>(a.size());
-    n.hash = hash;
-    n.id = id;
-    n.ground = kind != Kind::Var;
-    n.depth = 1;
-    if (!a.empty()) {
-      T* block;
-      if (a.size() <= kFreeArity && !free_args[a.size()].empty()) {
-        block = free_args[a.size()].back();
-        free_args[a.size()].pop_back();
-        PG_UNPOISON(block, a.size() * sizeof(T));
-      } else {
-        block = args.alloc(a.size());
-      }
-      for (size_t i = 0; i < a.size(); ++i) {
-        block[i] = a[i];
-        n.ground = n.ground && a[i]->ground;
-        n.depth = std::max(n.depth, a[i]->depth + 1);
-      }
-      n.args_ = block;
-    } else {
-      n.args_ = nullptr;
-    }
-    return slot;
-  }
-
-  // Frees the young nodes (id >= from) that are not marked; clears marks.
-  size_t sweep(uint64_t from) {
-    return support::sweep_young(set, young, from, [&](Node* n) {
-      if (n->arity > 0 && n->arity <= kFreeArity) {
-        free_args[n->arity].push_back(const_cast<T*>(n->args_));
-        PG_POISON(n->args_, n->arity * sizeof(T));
-      }
-      n->num = Num();  // releases an unbounded number
-      free_nodes.push_back(n);
-      PG_POISON(n, sizeof(Node));
-    });
-  }
-
-  // The deque destroys every node, freed ones too (Num has a destructor).
-  ~Store() {
-    for (Node* n : free_nodes) PG_UNPOISON(n, sizeof(Node));
-  }
-};
-
-// The shared intern table is split into shards by hash so that threads
-// (when enabled) rarely wait for each other.
-constexpr size_t kShards = 64;
-struct Shard {
-  std::mutex m;
-  Store store;
-};
-using Gen = support::Generation;
-struct Table {
-  Shard shards[kShards];
-  std::atomic<uint64_t> next_id{0};
-  std::mutex loc_m;
-  std::unordered_map<const Node*, support::Loc> locs;
-  Gen gen;
-  std::atomic<int> privates{0};  // worker threads with a private generation
-};
-// Never destroyed: terms are referenced until the process ends.
-Table& table() {
-  static Table* t = new Table;
-  return *t;
-}
-
-// A worker thread's private terms (see private_begin in term.hpp): looked up
-// after the frozen shared table, never seen by other threads.
-struct Private {
-  Store store;
-  uint64_t next_id = 0;
-  Gen gen;
-};
-thread_local Private* tl_private = nullptr;
 
 Op classify(Kind kind, Sym name, size_t arity);
 
@@ -237,28 +143,11 @@ SmallEntry& small_slot(Sym f, T a0, T a1) {
                (reinterpret_cast<uintptr_t>(a1) >> 4) * 0xc2b2ae3d27d4eb4full ^ (uint64_t{f} << 32);
   return small_cache[(h ^ (h >> 29)) & (kSmallCache - 1)];
 }
-void clear_small_cache() {
-  if (small_cache) std::fill(small_cache.get(), small_cache.get() + kSmallCache, SmallEntry{});
-}
 
 }  // namespace
 
-Sym sym(std::string_view name) {
-  SymTable& t = symtab();
-  std::lock_guard<std::mutex> g(t.m);
-  auto it = t.ids.find(std::string(name));
-  if (it != t.ids.end()) return it->second;
-  size_t id = t.count;
-  if (id / kChunk >= kMaxChunks) throw std::length_error("too many distinct names");
-  if (id % kChunk == 0) t.chunks[id / kChunk].store(new std::string[kChunk], std::memory_order_release);
-  t.chunks[id / kChunk].load(std::memory_order_relaxed)[id % kChunk] = std::string(name);
-  ++t.count;
-  t.ids.emplace(std::string(name), static_cast<Sym>(id));
-  return static_cast<Sym>(id);
-}
-
-const std::string& sym_name(Sym s) {
-  return symtab().chunks[s / kChunk].load(std::memory_order_acquire)[s % kChunk];
+void detail::clear_small_cache() {
+  if (small_cache) std::fill(small_cache.get(), small_cache.get() + kSmallCache, SmallEntry{});
 }
 
 const Names& names() {
@@ -374,8 +263,6 @@ Op classify(Kind kind, Sym name, size_t arity) {
       if (s == "solve") return Op::Solve;
       if (s == "$solving") return Op::Solving;
       break;
-    default:
-      break;
   }
   if (arity >= 2 && (s == "and")) return Op::And;
   if (arity >= 2 && (s == "or")) return Op::Or;
@@ -435,100 +322,6 @@ size_t interned_count() {
   size_t shared = table().next_id.load() - table().gen.collected;
   if (Private* pv = tl_private) return shared + pv->store.set.size();
   return shared;
-}
-
-namespace gc {
-namespace {
-Gen& gen() { return tl_private ? tl_private->gen : table().gen; }
-uint64_t next_id() { return tl_private ? tl_private->next_id : table().next_id.load(); }
-}  // namespace
-
-bool open() {
-  return gen().open(next_id());
-}
-
-void close() {
-  gen().close();
-  if (Private* pv = tl_private) {
-    pv->store.young.clear();
-  } else {
-    for (Shard& sh : table().shards) sh.store.young.clear();
-  }
-}
-
-bool is_open() { return gen().is_open(); }
-size_t young_count() { return gen().young; }
-
-void mark(T t) {
-  const uint64_t from = gen().young_from;
-  if (t->id < from || t->marked) return;
-  thread_local std::vector<T> stack;
-  stack.push_back(t);
-  t->marked = true;
-  while (!stack.empty()) {
-    T x = stack.back();
-    stack.pop_back();
-    for (uint32_t i = 0; i < x->arity; ++i) {
-      T a = x->args_[i];
-      if (a->id >= from && !a->marked) {
-        a->marked = true;
-        stack.push_back(a);
-      }
-    }
-  }
-}
-
-bool dead(T t) { return gen().young_id(t->id) && !t->marked; }
-
-size_t sweep() {
-  Gen& g = gen();
-  if (!g.is_open()) return 0;
-  const uint64_t from = g.young_from;
-  size_t freed = 0;
-  if (Private* pv = tl_private) {
-    freed = pv->store.sweep(from);
-  } else {
-    for (Shard& sh : table().shards) freed += sh.store.sweep(from);
-  }
-  g.freed(freed);
-  if (freed) clear_small_cache();
-  return freed;
-}
-
-size_t collected_count() { return gen().collected; }
-
-}  // namespace gc
-
-void private_begin() {
-  if (tl_private) return;
-  Table& tb = table();
-  tl_private = new Private;
-  tl_private->next_id = tb.next_id.load();
-  tb.privates.fetch_add(1);
-  clear_small_cache();
-}
-
-void private_end() {
-  if (!tl_private) return;
-  clear_small_cache();
-  delete tl_private;
-  tl_private = nullptr;
-  table().privates.fetch_sub(1);
-}
-
-bool in_private() { return tl_private != nullptr; }
-bool shared_frozen() { return table().privates.load(std::memory_order_relaxed) > 0; }
-
-support::Loc loc_of(T t) {
-  Table& tb = table();
-  auto it = tb.locs.find(t);
-  return it == tb.locs.end() ? support::Loc{} : it->second;
-}
-
-void set_loc(T t, support::Loc loc) {
-  if (!loc.known()) return;
-  Table& tb = table();
-  tb.locs.emplace(t, loc);
 }
 
 }  // namespace pg::ast
