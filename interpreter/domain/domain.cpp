@@ -116,9 +116,20 @@ bool is_arith(ast::Op op) {
   switch (op) {
     case ast::Op::Add: case ast::Op::Sub: case ast::Op::Mul: case ast::Op::Div: case ast::Op::Minus:
       return true;
-    default:
-      return false;
+    case ast::Op::User: case ast::Op::Nil: case ast::Op::Cons: case ast::Op::Test:
+    case ast::Op::If: case ast::Op::While: case ast::Op::Prob: case ast::Op::WithPol:
+    case ast::Op::Conc: case ast::Op::Let: case ast::Op::Foreach: case ast::Op::Print:
+    case ast::Op::Solve: case ast::Op::Solving: case ast::Op::Ndet: case ast::Op::PickBest:
+    case ast::Op::True: case ast::Op::False: case ast::Op::And: case ast::Op::Or:
+    case ast::Op::Neg: case ast::Op::Implies: case ast::Op::Equiv: case ast::Op::Eq:
+    case ast::Op::Neq: case ast::Op::Lt: case ast::Op::Le: case ast::Op::Gt: case ast::Op::Ge:
+    case ast::Op::Some: case ast::Op::All: case ast::Op::Bel: case ast::Op::BTest:
+    case ast::Op::Colon: case ast::Op::Assign: case ast::Op::Start: case ast::Op::Reg:
+    case ast::Op::Send: case ast::Op::Reply: case ast::Op::TUpdate: case ast::Op::TossHead:
+    case ast::Op::TossTail: case ast::Op::SetF: case ast::Op::ClipF: case ast::Op::AssignF:
+      break;
   }
+  return false;
 }
 
 template <bool Located>

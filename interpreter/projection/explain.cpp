@@ -57,7 +57,14 @@ void leaves(Engine& e, T p, semantics::State s, std::vector<T>& rest, std::vecto
       for (int i = 0; i < 2; ++i)
         if (!e.final(p->arg(i), s)) leaves(e, p->arg(i), s, rest, out, depth + 1);
       return;
-    default:
+    case Op::User: case Op::Test: case Op::If: case Op::While: case Op::Prob: case Op::Let:
+    case Op::Foreach: case Op::Print: case Op::Solve: case Op::Solving: case Op::Ndet:
+    case Op::PickBest: case Op::True: case Op::False: case Op::And: case Op::Or: case Op::Neg:
+    case Op::Implies: case Op::Equiv: case Op::Eq: case Op::Neq: case Op::Lt: case Op::Le:
+    case Op::Gt: case Op::Ge: case Op::Some: case Op::All: case Op::Bel: case Op::BTest:
+    case Op::Add: case Op::Sub: case Op::Mul: case Op::Div: case Op::Minus: case Op::Colon:
+    case Op::Assign: case Op::Start: case Op::Reg: case Op::Send: case Op::Reply: case Op::TUpdate:
+    case Op::TossHead: case Op::TossTail: case Op::SetF: case Op::ClipF: case Op::AssignF:
       out.push_back(Leaf{p, rest});
       return;
   }
