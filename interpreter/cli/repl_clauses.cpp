@@ -7,29 +7,30 @@ namespace pg::cli::repl {
 using syntax::SynKind;
 using syntax::SynTerm;
 
-namespace {
-
-struct KindRow {
-  const char* name;
-  size_t arity_lo, arity_hi;
-  ClauseKind kind;
-};
-
-constexpr KindRow kKinds[] = {
-    {"domain", 2, 2, ClauseKind::Domain},       {"fluent", 1, 2, ClauseKind::Fluent},
-    {"observable", 1, 1, ClauseKind::Observable}, {"action", 1, 2, ClauseKind::Action},
-    {"poss", 2, 2, ClauseKind::Poss},           {"initially", 2, 2, ClauseKind::Initially},
-    {"initial_belief", 1, 1, ClauseKind::InitialBelief}, {"proc", 2, 2, ClauseKind::Proc},
-    {"process", 2, 2, ClauseKind::Process},     {"query", 2, 2, ClauseKind::Query},
-    {"include", 1, 1, ClauseKind::Include}};
-
-}  // namespace
-
 std::optional<ClauseKind> clause_kind(const SynTerm& c) {
   if (c.kind != SynKind::Compound) return std::nullopt;
-  for (const KindRow& r : kKinds)
-    if (c.name == r.name && c.args.size() >= r.arity_lo && c.args.size() <= r.arity_hi) return r.kind;
-  return std::nullopt;
+  return domain::clause_kind(c.name, c.args.size());
+}
+
+std::string not_typable(ClauseKind k) {
+  switch (k) {
+    case ClauseKind::Param:
+      return "a parameter (param/2) can only be declared in a file: its value is substituted as the file loads; "
+             "declare it in the file and :reload";
+    case ClauseKind::Domain:
+    case ClauseKind::Fluent:
+    case ClauseKind::Observable:
+    case ClauseKind::Action:
+    case ClauseKind::Poss:
+    case ClauseKind::Initially:
+    case ClauseKind::InitialBelief:
+    case ClauseKind::Proc:
+    case ClauseKind::Process:
+    case ClauseKind::Query:
+    case ClauseKind::Include:
+      return "";
+  }
+  return "";
 }
 
 bool defines(ClauseKind k) {
@@ -40,6 +41,7 @@ bool defines(ClauseKind k) {
     case ClauseKind::Proc:
     case ClauseKind::Process:
     case ClauseKind::Query:
+    case ClauseKind::Param:
       return true;
     case ClauseKind::Observable:
     case ClauseKind::Poss:
@@ -71,6 +73,7 @@ Declared declared(const SynTerm& c, ClauseKind k) {
     case ClauseKind::Observable: dc.what = "observable '" + a.name + "'"; break;
     case ClauseKind::InitialBelief: dc.what = "an initial belief"; break;
     case ClauseKind::Include: dc.what = "included '" + a.name + "'"; break;
+    case ClauseKind::Param: dc.what = "parameter '" + a.name + "'"; break;
   }
   return dc;
 }

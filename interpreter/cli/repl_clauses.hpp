@@ -2,24 +2,28 @@
 // what each one declares ("defined procedure 'p/0'", "added a precondition
 // of 'a/0'", "redefined domain 'w'").
 //
-// ClauseKind is the REPL's own table of declaration kinds; it is to give way
-// to the clause-kind table of interpreter/domain/ (shared by loader, checker
-// and REPL) once that lands.
+// The kinds are the clause-kind table of domain/clause_kinds.hpp, which the
+// loader and the checker use too.
 #pragma once
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "domain/clause_kinds.hpp"
 #include "domain/domain.hpp"
 #include "grammar/syntax.hpp"
 
 namespace pg::cli::repl {
 
-enum class ClauseKind { Domain, Fluent, Observable, Action, Poss, Initially, InitialBelief, Proc, Process, Query, Include };
+using domain::ClauseKind;
 
-// The kind of declaration `c` is (name and arity), or none (then `c` is a
-// command or not a valid input).
+// The kind of declaration `c` is (name and arity, as in a file), or none
+// (then `c` is a command or not a valid input).
 std::optional<ClauseKind> clause_kind(const syntax::SynTerm& c);
+
+// Why a declaration of kind k cannot be typed into the REPL, or "" when it
+// can: param/2 is a file's (its value is substituted as the file loads).
+std::string not_typable(ClauseKind k);
 
 // Whether a clause of kind k defines something by name (a procedure, a
 // fluent, ...: a second one redefines it) rather than adding to what is

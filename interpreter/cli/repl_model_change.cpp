@@ -38,7 +38,7 @@ std::set<uint64_t> model_procs(const domain::Domain& d) {
 
 std::string model_change(const domain::Domain& before, const domain::Domain& after, const SynTerm& c) {
   std::optional<ClauseKind> k = clause_kind(c);
-  if (!k) return "'" + c.name + "' changes the model";  // a clause only files have (param/2)
+  if (!k) return "'" + c.name + "' changes the model";  // not a declaration (a file's loader refuses it)
   const SynTerm& a = c.args[0];
   switch (*k) {
     case ClauseKind::Query:
@@ -62,6 +62,7 @@ std::string model_change(const domain::Domain& before, const domain::Domain& aft
     case ClauseKind::Process: return "process '" + a.name + "' changes the process models";
     case ClauseKind::Domain: return "domain '" + a.name + "' changes the model";
     case ClauseKind::Include: return "an included file may change the model";
+    case ClauseKind::Param: return "'" + c.name + "' changes the model";  // in a :load'ed file (repl_clauses.hpp)
   }
   return "";
 }

@@ -142,6 +142,10 @@ bool Session::clauses(uint32_t id) {
                                  "(:help)");
         return false;
       }
+      if (std::string why = not_typable(*clause_kind(c)); !why.empty()) {
+        cx_.out.error(c.loc, why);
+        return false;
+      }
       pending.push_back(i);
       continue;
     }

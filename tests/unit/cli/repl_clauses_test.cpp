@@ -60,13 +60,29 @@ TEST_CASE("clause_kind knows the declarations by name and arity", "[cli]") {
   CHECK_FALSE(clause_kind(clause("fluent(f, bool, x)")));  // no fluent/3
   CHECK_FALSE(clause_kind(clause("proc(p)")));             // no proc/1
   CHECK_FALSE(clause_kind(clause("belief")));              // a command, an atom
-  CHECK_FALSE(clause_kind(clause("param(x, 3)")));         // only files declare params
   CHECK_FALSE(clause_kind(clause("bel(f)")));
+}
+
+TEST_CASE("clause_kind is the loader's table; only param/2 cannot be typed", "[cli]") {
+  // param(x, 3) is a declaration (LANGUAGE.md §2) the REPL refuses with a reason.
+  REQUIRE(clause_kind(clause("param(x, 3)")) == ClauseKind::Param);
+  CHECK_FALSE(not_typable(ClauseKind::Param).empty());
+  // Every kind of domain/clause_kinds.hpp is recognised by its name at its arities.
+  for (const auto& info : pg::domain::kClauseKinds) {
+    for (uint32_t n = info.min_arity; n <= info.max_arity; ++n) {
+      std::string text = std::string(info.name) + "(";
+      for (uint32_t i = 0; i < n; ++i) text += i ? ", x" : "x";
+      text += ")";
+      CAPTURE(text);
+      CHECK(clause_kind(clause(text)) == info.kind);
+    }
+    if (info.kind != ClauseKind::Param) CHECK(not_typable(info.kind).empty());
+  }
 }
 
 TEST_CASE("defines: naming declarations define, the others add", "[cli]") {
   for (ClauseKind k : {ClauseKind::Domain, ClauseKind::Fluent, ClauseKind::Action, ClauseKind::Proc,
-                       ClauseKind::Process, ClauseKind::Query})
+                       ClauseKind::Process, ClauseKind::Query, ClauseKind::Param})
     CHECK(defines(k));
   for (ClauseKind k : {ClauseKind::Observable, ClauseKind::Poss, ClauseKind::Initially, ClauseKind::InitialBelief,
                        ClauseKind::Include})
