@@ -5,6 +5,8 @@
 // initial values and distributions fit their fluent. Every subterm of a
 // clause's programs, conditions and effects is visited (the shapes are the
 // names pass's business).
+#include <algorithm>
+
 #include "ast/printer.hpp"
 #include "check/passes.hpp"
 #include "check/syntax_util.hpp"
@@ -48,11 +50,20 @@ struct ValuesPass {
     if (!p || !p->from_stdlib) return;
     const SynTerm& x = t.args[0];
     const FluentDecl* f = fluent_of(d, x);
+    // A fluent whose every value is a constant that is not a number.
+    bool enum_no_number = f && f->type == FluentType::Enum &&
+                          std::none_of(f->values.begin(), f->values.end(), [](ast::T v) { return v->is_num(); });
     bool bad = x.kind == SynKind::String || x.kind == SynKind::List ||
-               (x.kind == SynKind::Atom && !f) || (f && f->type == FluentType::Bool);
-    if (bad)
-      err(t, "waitTime(D) waits D seconds, but " + q(text(x)) + " is not a number" +
-                 (f ? " (it is a boolean fluent)" : ""));
+               (x.kind == SynKind::Atom && !f) || (f && f->type == FluentType::Bool) || enum_no_number;
+    if (!bad) return;
+    std::string why;
+    if (f && f->type == FluentType::Bool) why = " (it is a boolean fluent)";
+    if (enum_no_number) {
+      why = " (its values are ";
+      for (size_t i = 0; i < f->values.size(); ++i) why += (i ? ", " : "") + ast::show(f->values[i]);
+      why += ")";
+    }
+    err(t, "waitTime(D) waits D seconds, but " + q(text(x)) + " is not a number" + why);
   }
 
   void visit(const SynTerm& t) {

@@ -69,6 +69,17 @@ TEST_CASE("values pass: domains, probabilities, the solve horizon, waitTime", "[
   CHECK(m.size() == 4);  // waitTime(n) with a numeric fluent is fine
 }
 
+TEST_CASE("values pass: waitTime of a fluent whose values are no numbers", "[check][values]") {
+  // loc ranges over the room constants, so waitTime(loc) can never wait a
+  // number of seconds: an error at check. dt's domain holds a number, and an
+  // 'any' fluent may hold one: both are left to run time.
+  auto m = check_messages("domain(room, [hall, lab]). fluent(loc, room). fluent(dt, [1, never]). fluent(x, any). "
+                          "fluent(f). proc(main, [waitTime(loc), waitTime(dt), waitTime(x), waitTime(f)]).");
+  CHECK(has(m, "error: waitTime(D) waits D seconds, but 'loc' is not a number (its values are hall, lab)"));
+  CHECK(has(m, "error: waitTime(D) waits D seconds, but 'f' is not a number (it is a boolean fluent)"));
+  CHECK(m.size() == 2);
+}
+
 TEST_CASE("values pass: initial values and distributions", "[check][values]") {
   auto m = check_messages("fluent(f). fluent(n, number). initially(f, maybe). initially(n, [0 : 1, 0 : 2]). "
                           "proc(main, nil).");
