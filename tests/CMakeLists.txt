@@ -1,8 +1,9 @@
 # Unit tests (Catch2 v2) and golden tests (whole .pg programs).
 file(GLOB_RECURSE PGOLOG_UNIT_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
 # The REPL's pure parts are tested too (the rest of cli/ is tested whole):
-# display, clause bookkeeping, model changes, history, project(P, Options).
-set(PGOLOG_REPL_PURE_SRC display clauses model_change history project_options)
+# display, clause bookkeeping, model changes, history, project(P, Options),
+# the messages in the REPL's words.
+set(PGOLOG_REPL_PURE_SRC display clauses model_change history project_options output)
 list(TRANSFORM PGOLOG_REPL_PURE_SRC PREPEND ${CMAKE_SOURCE_DIR}/interpreter/cli/repl_)
 list(TRANSFORM PGOLOG_REPL_PURE_SRC APPEND .cpp)
 add_executable(unit_tests ${PGOLOG_UNIT_SRC} ${PGOLOG_REPL_PURE_SRC})

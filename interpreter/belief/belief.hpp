@@ -67,14 +67,12 @@ class Updater {
   // Particle mode (run --particles N): whenever a belief has more than N
   // configurations it is resampled (systematic resampling) to at most N
   // particles, weights count/N. Observations that keep few particles are
-  // reported in warnings().
+  // reported in take_warnings().
   void set_particles(size_t n, uint64_t seed) {
     particles_ = n;
     rng_state_ = seed * 0x9e3779b97f4a7c15ull + 1;
   }
-  size_t particles() const { return particles_; }
   std::vector<std::string> take_warnings() { return std::move(warnings_); }
-  semantics::Engine& engine() { return e_; }
 
  private:
   void advance_entry(const Entry<W>& en, const Num& t, std::vector<Entry<W>>& out);
@@ -119,8 +117,6 @@ class View : public semantics::BeliefView {
  public:
   View(Updater<W>& u, Belief<W> b) : u_(u), b_(b) {}
   Num bel(T formula) const override { return u_.bel_num(b_, formula); }
-  void reset(Belief<W> b) { b_ = b; }
-  Belief<W> get() const { return b_; }
 
  private:
   Updater<W>& u_;

@@ -20,8 +20,13 @@ template <class W>
 projection::Policy policy_of(semantics::Engine& e, ast::T prog, const projection::Limits& lim,
                              const std::vector<std::pair<std::string, ast::T>>& watch, bool exact) {
   auto init = projection::initial_situations(e);
+  if (init.error) {
+    projection::Policy failed;
+    failed.error = std::move(init.error);
+    return failed;
+  }
   belief::Updater<W> u(e);
-  auto starts = projection::closed_loop_starts(u, init, prog);
+  auto starts = projection::closed_loop_starts(u, init.situations, prog);
   return projection::build_policy<W>(e, u, starts, lim, watch, exact);
 }
 
@@ -70,28 +75,28 @@ int cmd_policy(const std::vector<std::string>& args) {
   }
   print_diags(diags);
   semantics::Engine e(d);
-  try {
-    ast::T prog = ast::atom(main);
-    projection::Policy pol = exact ? policy_of<support::Rational>(e, prog, lim, watch, true)
-                                   : policy_of<double>(e, prog, lim, watch, false);
-    if (!pol.value) {
-      std::string msg = "'" + main + "' reaches no solve(P, H, U): there is no policy to show";
-      std::cerr << "pgolog policy: error: " << msg << "\n";
-      if (format == "json") print_json_error({}, msg);
-      return kFail;
-    }
-    if (format == "json")
-      print_policy_json(pol, main, exact);
-    else if (format == "dot")
-      print_policy_dot(pol, main);
-    else
-      print_policy_text(pol, main, file, exact);
-  } catch (const semantics::RuntimeError& err) {
+  ast::T prog = ast::atom(main);
+  projection::Policy pol = exact ? policy_of<support::Rational>(e, prog, lim, watch, true)
+                                 : policy_of<double>(e, prog, lim, watch, false);
+  if (pol.error) {
+    const semantics::RuntimeError& err = *pol.error;
     std::cout.flush();
     print_runtime_error(err);
     if (format == "json") print_json_error(err.loc, err.message);
     return kFail;
   }
+  if (!pol.value) {
+    std::string msg = "'" + main + "' reaches no solve(P, H, U): there is no policy to show";
+    std::cerr << "pgolog policy: error: " << msg << "\n";
+    if (format == "json") print_json_error({}, msg);
+    return kFail;
+  }
+  if (format == "json")
+    print_policy_json(pol, main, exact);
+  else if (format == "dot")
+    print_policy_dot(pol, main);
+  else
+    print_policy_text(pol, main, file, exact);
   return kOk;
 }
 

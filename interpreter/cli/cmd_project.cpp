@@ -269,14 +269,13 @@ int cmd_project(const std::vector<std::string>& args) {
   };
   std::vector<ProjectCase> cases;
   for (auto& l : loaded) {
-    try {
-      ProjectCase c;
-      c.main = l.main;
-      c.sweep = l.sweep;
-      for (auto& [name, p] : l.d->params) c.params.push_back({name, domain::param_text(p.value)});
-      c.result = project_one(*l.d, l.main, l.qs, po);
-      cases.push_back(std::move(c));
-    } catch (const semantics::RuntimeError& err) {
+    ProjectCase c;
+    c.main = l.main;
+    c.sweep = l.sweep;
+    for (auto& [name, p] : l.d->params) c.params.push_back({name, domain::param_text(p.value)});
+    c.result = project_one(*l.d, l.main, l.qs, po);
+    if (c.result.error) {
+      const semantics::RuntimeError& err = *c.result.error;
       if (progress_shown && tty) std::cerr << "\r" << std::string(78, ' ') << "\r";
       print_runtime_error(err);
       if (format == "json") print_json_error(err.loc, err.message);
@@ -285,6 +284,7 @@ int cmd_project(const std::vector<std::string>& args) {
                   << (l.sweep ? " with " + l.sweep->first + "=" + l.sweep->second : std::string()) << "\n";
       return kFail;
     }
+    cases.push_back(std::move(c));
   }
   if (progress_shown && tty) std::cerr << "\r" << std::string(78, ' ') << "\r";
   OutputOptions oo;

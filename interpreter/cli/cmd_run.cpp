@@ -203,18 +203,17 @@ int cmd_run(const std::vector<std::string>& args) {
     return kFail;
   }
   print_diags(diags);
-  try {
-    auto init = projection::initial_situations(e);
-    ast::T prog = ast::atom(main);
-    support::install_interrupt_handlers();  // from here on SIGINT/SIGTERM end the run cleanly
-    if (vm.count("exact"))
-      return do_run<support::Rational>(e, init, prog, ro, truth, format == "json", file, main);
-    return do_run<double>(e, init, prog, ro, truth, format == "json", file, main);
-  } catch (const semantics::RuntimeError& err) {
-    print_runtime_error(err);
-    if (format == "json") print_json_error(err.loc, err.message);
+  auto init = projection::initial_situations(e);
+  if (init.error) {
+    print_runtime_error(*init.error);
+    if (format == "json") print_json_error(init.error->loc, init.error->message);
     return kFail;
   }
+  ast::T prog = ast::atom(main);
+  support::install_interrupt_handlers();  // from here on SIGINT/SIGTERM end the run cleanly
+  if (vm.count("exact"))
+    return do_run<support::Rational>(e, init.situations, prog, ro, truth, format == "json", file, main);
+  return do_run<double>(e, init.situations, prog, ro, truth, format == "json", file, main);
 }
 
 }  // namespace pg::cli

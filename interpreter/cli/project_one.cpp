@@ -31,12 +31,20 @@ std::vector<std::pair<std::string, std::string>> initial_values(const domain::Do
 ProjectResult project_one(const domain::Domain& d, const std::string& main,
                           const std::vector<projection::QuerySpec>& qs, const ProjectOptions& o) {
   ProjectResult res;
+  auto failed = [&res](semantics::RuntimeError err) {
+    res.error = std::move(err);
+    return std::move(res);
+  };
   const projection::Limits& lim = o.lim;
   bool closed = check::uses_belief(d, main);
   semantics::Engine e(d);
   bool draw_priors = o.samples && !closed && d.initial_beliefs.empty() && !o.traces;
   std::vector<std::pair<support::Num, semantics::State>> init;
-  if (!draw_priors) init = projection::initial_situations(e, lim.max_configs);
+  if (!draw_priors) {
+    auto is = projection::initial_situations(e, lim.max_configs);
+    if (is.error) return failed(std::move(*is.error));
+    init = std::move(is.situations);
+  }
   res.nstarts = draw_priors ? 0 : init.size();
   ast::T mainp = ast::atom(main);
   ast::T prog = d.has_processes() ? ast::compound("withPol", {ast::atom(ast::names().kernel), mainp}) : mainp;
@@ -67,15 +75,14 @@ ProjectResult project_one(const domain::Domain& d, const std::string& main,
     if (o.exact) {
       auto out = o.no_merge ? projection::project_naive<support::Rational>(st, starts, lim)
                             : projection::project_exact<support::Rational>(st, starts, lim);
-      if (out.error) throw semantics::RuntimeError{out.error_loc, out.error_message};
-      r = projection::make_report(e, out, qs, true, nullptr);
+      r = projection::make_report(e, out, qs, true, nullptr);  // an error in `out` is the report's
     } else {
       auto out = o.no_merge ? projection::project_naive<double>(st, starts, lim)
                             : projection::project_exact<double>(st, starts, lim);
-      if (out.error) throw semantics::RuntimeError{out.error_loc, out.error_message};
       r = projection::make_report(e, out, qs, false, nullptr);
     }
   }
+  if (r.error) return failed(std::move(*r.error));
   r.program = main;
   if (!o.traces) return res;
   std::string err;
@@ -100,7 +107,7 @@ ProjectResult project_one(const domain::Domain& d, const std::string& main,
     for (auto& [w, s] : init) starts.push_back({w, projection::Config{prog, s, nullptr, 0}});
     traces = runs(st, starts);
   }
-  if (!err.empty()) throw semantics::RuntimeError{eloc, err};
+  if (!err.empty()) return failed({eloc, err});
   for (auto& t : traces) {
     TraceOut to;
     to.initial = initial_values(d, init[t.start_index].second);

@@ -37,9 +37,12 @@ struct ProjectResult {
   bool traced = false;          // --traces was given
   bool sampled_traces = false;  // traces are sampled runs (else the most probable)
   std::vector<TraceOut> traces;
+  // The projection stopped at a mistake in the program: the CLI prints it
+  // (nothing else is meaningful then).
+  std::optional<semantics::RuntimeError> error;
 };
 
-// Projects `main` of `d`. Throws semantics::RuntimeError.
+// Projects `main` of `d`; a runtime error is the result's error.
 ProjectResult project_one(const domain::Domain& d, const std::string& main,
                           const std::vector<projection::QuerySpec>& qs, const ProjectOptions& o);
 

@@ -48,7 +48,9 @@ bool uses_bel(const domain::Domain& d, T t, std::unordered_set<const domain::Pro
   return false;
 }
 
-// Runs a long command f under the fork guard; a runtime error in it is reported.
+// Runs a long command f under the fork guard; a runtime error of the engine
+// in it (a command that evaluates a formula itself) is reported. The drivers'
+// errors are values (Report::error, Policy::error) the commands print.
 bool guarded_command(Context& cx, const std::function<bool()>& f) {
   return guarded(cx.interactive, [&]() -> bool {
     try {
@@ -241,6 +243,10 @@ struct Ops {
     return guarded_command(cx, [&]() -> bool {
       projection::Report r = projection::project_from_belief<W>(*cx.st.model->e, updater<W>(cx), current<W>(cx), p, closed,
                                                                 po.lim, qs, cx.exact);
+      if (r.error) {
+        cx.out.error(r.error->loc, r.error->message);
+        return false;
+      }
       r.program = ast::show(p);
       if (cx.out.json) {
         print_json(r, cx.exact, false);
@@ -270,6 +276,10 @@ struct Ops {
       for (auto& en : current<W>(cx)->entries)
         starts.push_back({support::to_num(en.w), {ast::compound(ast::names().withpol, {en.ll, p}), en.s, current<W>(cx), 0}});
       auto pol = projection::build_policy<W>(*cx.st.model->e, updater<W>(cx), starts, projection::Limits{}, {}, cx.exact);
+      if (pol.error) {
+        cx.out.error(pol.error->loc, pol.error->message);
+        return false;
+      }
       print_solve_summary(pol, cx.st.now, cx.exact, cx.out.json);
       return true;
     });
@@ -301,7 +311,11 @@ struct Ops {
                   << (nl == std::string::npos ? "" : out.substr(nl + 1));
       }
       auto res = online::run_sim<W>(*cx.st.model->e, updater<W>(cx), b, truth.s, truth.ll, p, ro,
-                                    [&](const online::Event& ev) { pr.event(ev); });
+                                    [&](const online::Event& ev) {
+                                      online::Event own = ev;
+                                      own.message = in_repl_words(std::move(own.message));
+                                      pr.event(own);
+                                    });
       std::cout.flush();
       if (res.status == "error") {
         cx.out.error(res.loc, res.message);

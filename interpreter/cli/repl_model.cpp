@@ -104,12 +104,12 @@ std::shared_ptr<Model> build_model(const Output& out, const std::vector<Source>&
   out.diags(shown);
   if (errors) return nullptr;
   m->e = std::make_unique<semantics::Engine>(*m->d);
-  try {
-    m->init = projection::initial_situations(*m->e);
-  } catch (const semantics::RuntimeError& err) {
-    out.error(err.loc, err.message);
+  auto init = projection::initial_situations(*m->e);
+  if (init.error) {
+    out.error(init.error->loc, init.error->message);
     return nullptr;
   }
+  m->init = std::move(init.situations);
   m->ud = std::make_unique<belief::Updater<double>>(*m->e);
   m->ur = std::make_unique<belief::Updater<Rational>>(*m->e);
   m->b0d = m->ud->initial(m->init);

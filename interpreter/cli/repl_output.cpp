@@ -7,11 +7,25 @@
 
 namespace pg::cli::repl {
 
+std::string in_repl_words(std::string msg) {
+  // The command line's option, and the REPL's (cli/repl_project_options.hpp).
+  static const std::string kOption = "--max-steps N", kRepl = "the option max_steps(N) of project(P, Options)";
+  for (size_t at = msg.find(kOption); at != std::string::npos; at = msg.find(kOption, at + kRepl.size()))
+    msg.replace(at, kOption.size(), kRepl);
+  return msg;
+}
+
 void Output::diags(support::Diagnostics& ds) const {
   if (ds.all().empty()) return;
   std::cout.flush();
   ds.sort();
-  std::cerr << support::render_all(ds, colour);
+  std::string text;
+  for (const support::Diagnostic& d : ds.all()) {
+    support::Diagnostic own = d;
+    own.message = in_repl_words(std::move(own.message));
+    text += support::render(own, colour);
+  }
+  std::cerr << text;
   std::cerr.flush();
 }
 

@@ -23,6 +23,13 @@ struct Output {
   void input_undone(support::Loc loc) const;
 };
 
+// A message of the engine, the walker or the checker in the REPL's words: the
+// advice they give in command-line options ("give --max-steps N to cut such
+// runs") names the REPL's option instead ("the option max_steps(N) of
+// project(P, Options)"). Output::diags and Output::error print every
+// message through it, and run(P) its events.
+std::string in_repl_words(std::string msg);
+
 // "1 configuration", "3 configurations".
 std::string configurations(size_t n);
 

@@ -164,6 +164,13 @@ RunResult<W> run_sim(semantics::Engine& e, belief::Updater<W>& u, belief::Belief
     ev.truth = at.s;
     sink(ev);
   };
+  // A mistake in the program ends the run with status error, at `at`.
+  auto failed = [&](const RuntimeError& err, const Config& at) {
+    res.message = err.message;
+    res.loc = err.loc;
+    finish("error", at);
+    return res;
+  };
   try {
     for (;;) {
       if (int sig = support::interrupt_signal()) {
@@ -184,7 +191,7 @@ RunResult<W> run_sim(semantics::Engine& e, belief::Updater<W>& u, belief::Belief
         if (!(note & projection::kEntryNote)) sink(choice_event(st.solver(), note));
       switch (m.kind) {
         case projection::RunWalker::Kind::Error:
-          throw *r.error;
+          return failed(*r.error, c);
         case projection::RunWalker::Kind::Final:
           finish("final", r.at);
           return res;
@@ -233,10 +240,8 @@ RunResult<W> run_sim(semantics::Engine& e, belief::Updater<W>& u, belief::Belief
         }
       }
     }
-  } catch (const RuntimeError& err) {
-    res.message = err.message;
-    res.loc = err.loc;
-    finish("error", c);
+  } catch (const RuntimeError& err) {  // the engine's (a --watch belief, the truth's draws): a value from here up
+    return failed(err, c);
   }
   return res;
 }
@@ -295,6 +300,14 @@ RunResult<W> run_env(semantics::Engine& e, belief::Updater<W>& u, belief::Belief
     ev.message = res.message;
     sink(ev);
   };
+  // A mistake in the program ends the run with status error.
+  auto end_with_error = [&](const RuntimeError& mistake) {
+    e.set_belief(nullptr);
+    res.message = mistake.message;
+    res.loc = mistake.loc;
+    finish("error");
+    return res;
+  };
   // A signal ends the run: its end event, then the environment is stopped at once.
   auto interrupted = [&] {
     res.message = "interrupted by " + support::signal_text(support::interrupt_signal());
@@ -336,7 +349,7 @@ RunResult<W> run_env(semantics::Engine& e, belief::Updater<W>& u, belief::Belief
       std::optional<Num> wake;
       switch (m.kind) {
         case projection::RunWalker::Kind::Error:
-          throw *r.error;
+          return end_with_error(*r.error);
         case projection::RunWalker::Kind::Final:
           finish("final");
           child.stop(false);
@@ -478,11 +491,8 @@ RunResult<W> run_env(semantics::Engine& e, belief::Updater<W>& u, belief::Belief
       return fail("malformed message from the environment (line " + std::to_string(lineno) +
                   "): " + support::quote_prefix(line) + ": " + why);
     }
-  } catch (const RuntimeError& ex) {
-    e.set_belief(nullptr);
-    res.message = ex.message;
-    res.loc = ex.loc;
-    finish("error");
+  } catch (const RuntimeError& ex) {  // the engine's: a value from here up
+    return end_with_error(ex);
   }
   return res;
 }

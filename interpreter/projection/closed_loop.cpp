@@ -18,9 +18,6 @@ using support::Rational;
 
 template <class W>
 T ClosedStepper<W>::decide(belief::Belief<W> b, State s, const semantics::Turn& t, std::vector<uint32_t>& notes) {
-  if (t.solving.empty())
-    throw RuntimeError{ast::loc_of(t.choice), "the choice point '" + ast::show(t.choice).substr(0, 60) +
-                                                  "' is outside 'solve': only solve(P, H, U) decides choices"};
   uint32_t id = solver().decide(b, s->start, t);
   notes.push_back(id);
   return t.options[solver().decision(id).best];
@@ -60,6 +57,11 @@ Resolution ClosedStepper<W>::resolve(const Config& c) {
     const semantics::BeliefView* v;
     ~Restore() { e.set_belief(v); }
   } restore{e_, saved};
+  auto failed = [&r](RuntimeError err) {
+    r.kind = Resolution::Error;
+    r.error = std::move(err);
+    return r;
+  };
   try {
     for (;;) {
       // The engine's own withPol rule: the world has priority; the
@@ -71,11 +73,7 @@ Resolution ClosedStepper<W>::resolve(const Config& c) {
       for (T en : w.entered) r.notes.push_back(kEntryNote | solver().value(b, s->start, en));
       const T at = rewrap(w.prog);
       r.at = Config{at, s, b, c.steps};
-      if (w.error) {
-        r.kind = Resolution::Error;
-        r.error = std::move(w.error);
-        return r;
-      }
+      if (w.error) return failed(std::move(*w.error));
       const semantics::Turn& t = w.turn;
       // Who moved: the controller, unless the world (the first component of
       // $closedLoop) did.
@@ -87,8 +85,11 @@ Resolution ClosedStepper<W>::resolve(const Config& c) {
           return r;
         case TurnKind::Choice: {
           if (!by_controller)
-            throw RuntimeError{ast::loc_of(t.choice), "the choice point '" + ast::show(t.choice).substr(0, 60) +
-                                                          "' is in a process model: only the controller's solve decides choices"};
+            return failed(RuntimeError{ast::loc_of(t.choice), "the choice point '" + ast::show(t.choice).substr(0, 60) +
+                                                                  "' is in a process model: only the controller's solve decides choices"});
+          if (t.solving.empty())
+            return failed(RuntimeError{ast::loc_of(t.choice), "the choice point '" + ast::show(t.choice).substr(0, 60) +
+                                                                  "' is outside 'solve': only solve(P, H, U) decides choices"});
           T next = decide(b, s, t, r.notes);
           if (solver().stopping()) {  // projecting a value: the run ends at its first choice point
             r.kind = Resolution::Final;
@@ -109,8 +110,8 @@ Resolution ClosedStepper<W>::resolve(const Config& c) {
             } else if (br.action && e_.is_reply(br.action)) {  // the world's replies are observed; its other actions stay hidden
               auto ob = u_.observe(b, br.action, s->start);
               if (!ob)
-                throw RuntimeError{{}, "the controller's model gives the world's " + ast::show(br.action) +
-                                           " probability 0 at t=" + s->start.to_string()};
+                return failed(RuntimeError{{}, "the controller's model gives the world's " + ast::show(br.action) +
+                                                   " probability 0 at t=" + s->start.to_string()});
               nb = *ob;
             }
             r.ch[i] = Child{br.p, Config{rewrap(br.prog), br.s, nb, c.steps}, br.action, by_controller};
@@ -128,9 +129,8 @@ Resolution ClosedStepper<W>::resolve(const Config& c) {
           return r;
       }
     }
-  } catch (RuntimeError& err) {
-    r.kind = Resolution::Error;
-    r.error = std::move(err);
+  } catch (RuntimeError& err) {  // the engine's and the solver's: a value from here up
+    return failed(std::move(err));
   }
   return r;
 }
@@ -168,7 +168,7 @@ Report project_closed_loop(semantics::Engine& e, const std::vector<std::pair<Num
   ClosedStepper<W> st(e, u, solve_options(lim));
   auto starts = closed_loop_starts(u, init, prog);
   Outcome<W> o = naive ? project_naive<W>(st, starts, lim) : project_exact<W>(st, starts, lim);
-  if (o.error) throw RuntimeError{o.error_loc, o.error_message};
+  if (o.error) return failed_report(*error_of(o));
   std::vector<std::unique_ptr<belief::View<W>>> views;
   auto bel = [&](const void* aux) -> const semantics::BeliefView* {
     views.push_back(std::make_unique<belief::View<W>>(u, static_cast<belief::Belief<W>>(aux)));
@@ -195,15 +195,14 @@ Report project_from_belief(semantics::Engine& e, belief::Updater<W>& u, belief::
   if (closed) {
     ClosedStepper<W> st(e, u, solve_options(lim));
     Outcome<W> o = project_exact<W>(st, starts, lim);
-    if (o.error) throw RuntimeError{o.error_loc, o.error_message};
+    if (o.error) return failed_report(*error_of(o));
     std::vector<Sums<W>> parts{query_sums<W>(e, o, qs, bel)};
     add_policy(st, o, parts[0]);
     return report_from_sums<W>(e.domain(), parts, qs, exact);
   }
   PlainStepper st(e);
   Outcome<W> o = project_exact<W>(st, starts, lim);
-  if (o.error) throw RuntimeError{o.error_loc, o.error_message};
-  return make_report<W>(e, o, qs, exact, bel);
+  return make_report<W>(e, o, qs, exact, bel);  // an error in `o` is the report's
 }
 
 template Report project_from_belief<double>(semantics::Engine&, belief::Updater<double>&, belief::Belief<double>, T,
@@ -219,8 +218,6 @@ Report project_exact_threads(const domain::Domain& d, const std::vector<std::pai
   std::vector<Sums<W>> parts(init.size());
   std::atomic<size_t> next{0};
   std::mutex em;
-  std::optional<RuntimeError> error;
-  size_t error_index = SIZE_MAX;
   std::exception_ptr other;
   Limits l = lim;
   l.on_progress = nullptr;
@@ -255,15 +252,12 @@ Report project_exact_threads(const domain::Domain& d, const std::vector<std::pai
           std::vector<Start> one{Start{init[i].first, Config{prog, init[i].second, nullptr, 0}}};
           o = project_exact<W>(st, one, l);
         }
-        if (o.error) throw RuntimeError{o.error_loc, o.error_message};
+        // An error (in the outcome or a query) is parts[i].error; the first
+        // part with one, in the order of the initial situations, is the report's.
         parts[i] = query_sums<W>(e, o, qs, bel);
-        if (closed_st) add_policy(*closed_st, o, parts[i]);
-      } catch (const RuntimeError& ex) {
-        std::lock_guard<std::mutex> g(em);
-        if (i < error_index) {
-          error = ex;
-          error_index = i;
-        }
+        if (closed_st && !parts[i].error) add_policy(*closed_st, o, parts[i]);
+      } catch (const RuntimeError& ex) {  // the engine's, setting up the task (the prior belief)
+        parts[i].error = ex;
       } catch (...) {  // anything else (out of memory...): stop, rethrow after the join
         std::lock_guard<std::mutex> g(em);
         if (!other) other = std::current_exception();
@@ -277,8 +271,8 @@ Report project_exact_threads(const domain::Domain& d, const std::vector<std::pai
   work();
   for (auto& th : pool) th.join();
   if (other) std::rethrow_exception(other);
-  if (error) throw *error;
   Report r = report_from_sums<W>(d, parts, qs, exact);
+  if (r.error) return r;
   r.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.stats.peak_rss_kb = peak_rss_kb();
   return r;

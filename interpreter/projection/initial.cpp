@@ -4,8 +4,18 @@
 
 namespace pg::projection {
 
-std::vector<std::pair<Num, State>> initial_situations(semantics::Engine& e, std::optional<uint64_t> max) {
-  auto states = e.initial_states(max);
+InitialSituations initial_situations(semantics::Engine& e, std::optional<uint64_t> max) {
+  InitialSituations out;
+  auto failed = [&out](semantics::RuntimeError err) {
+    out.error = std::move(err);
+    return std::move(out);
+  };
+  std::vector<std::pair<Num, State>> states;
+  try {
+    states = e.initial_states(max);
+  } catch (semantics::RuntimeError& err) {  // the engine's (--max-configs): a value from here up
+    return failed(std::move(err));
+  }
   const auto& d = e.domain();
   for (auto& [prog, loc] : d.initial_beliefs) {
     PlainStepper st(e);
@@ -14,8 +24,8 @@ std::vector<std::pair<Num, State>> initial_situations(semantics::Engine& e, std:
     Limits lim;
     lim.max_configs = max;
     Outcome<support::Rational> o = project_exact<support::Rational>(st, starts, lim);
-    if (o.error) throw semantics::RuntimeError{o.error_loc.known() ? o.error_loc : loc, "in initial_belief: " + o.error_message};
-    if (o.final == 0) throw semantics::RuntimeError{loc, "initial_belief program has no final run: the prior is empty"};
+    if (o.error) return failed({o.error_loc.known() ? o.error_loc : loc, "in initial_belief: " + o.error_message});
+    if (o.final == 0) return failed({loc, "initial_belief program has no final run: the prior is empty"});
     std::vector<std::pair<Num, State>> next;
     std::unordered_map<State, size_t> index;
     for (auto& f : o.finals) {
@@ -29,7 +39,8 @@ std::vector<std::pair<Num, State>> initial_situations(semantics::Engine& e, std:
     }
     states = std::move(next);
   }
-  return states;
+  out.situations = std::move(states);
+  return out;
 }
 
 }  // namespace pg::projection

@@ -8,9 +8,13 @@
 
 namespace pg::projection {
 
-// Weighted initial states (weights sum to 1). Throws semantics::RuntimeError
-// when initial_belief(P) fails or leaves no final run, and when there are
-// more than `max` of them (counted while they are enumerated: --max-configs).
-std::vector<std::pair<Num, State>> initial_situations(semantics::Engine& e, std::optional<uint64_t> max = std::nullopt);
+// Weighted initial states (weights sum to 1), or the error when
+// initial_belief(P) fails or leaves no final run, or when there are more than
+// `max` of them (counted while they are enumerated: --max-configs).
+struct InitialSituations {
+  std::vector<std::pair<Num, State>> situations;
+  std::optional<semantics::RuntimeError> error;  // then `situations` is empty
+};
+InitialSituations initial_situations(semantics::Engine& e, std::optional<uint64_t> max = std::nullopt);
 
 }  // namespace pg::projection

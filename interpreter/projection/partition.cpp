@@ -5,7 +5,6 @@
 
 namespace pg::projection {
 
-using semantics::RuntimeError;
 
 namespace {
 
@@ -95,8 +94,9 @@ Report project_exact_by_class(const domain::Domain& d, const std::vector<std::pa
     starts.reserve(members.size());
     for (size_t i : members) starts.push_back(Start{init[i].first, Config{prog, init[i].second, nullptr, 0}});
     Outcome<W> o = project_exact<W>(st, starts, lim);
-    if (o.error) throw RuntimeError{o.error_loc, o.error_message};
-    parts.push_back(query_sums<W>(e, o, qs, nullptr));
+    Sums<W> part = query_sums<W>(e, o, qs, nullptr);
+    if (part.error) return failed_report(*part.error);  // the first class's error ends the projection
+    parts.push_back(std::move(part));
   }
   Report r = report_from_sums<W>(d, parts, qs, exact);
   r.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

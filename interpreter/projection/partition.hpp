@@ -27,8 +27,8 @@ std::vector<std::vector<size_t>> never_meeting_classes(const domain::Domain& d,
 // Plain exact projection (with merging) of `prog` from `init`, class by
 // class: each class is projected in a generation of its own, its final
 // configurations are summed into the queries, and its terms and states are
-// freed before the next class starts. Throws semantics::RuntimeError (the
-// first class's error).
+// freed before the next class starts. The first class's error is the
+// report's (Report::error).
 template <class W>
 Report project_exact_by_class(const domain::Domain& d, const std::vector<std::pair<Num, State>>& init,
                               const std::vector<std::vector<size_t>>& classes, T prog, const Limits& lim,

@@ -11,12 +11,18 @@ namespace pg::projection {
 using semantics::RuntimeError;
 using support::Rational;
 
+namespace {
+
+Policy failed_policy(RuntimeError err) {
+  Policy p;
+  p.error = std::move(err);
+  return p;
+}
+
+// The policy of a closed-loop outcome without an error.
 template <class W>
-Policy build_policy(semantics::Engine& e, belief::Updater<W>& u, const std::vector<Start>& starts, const Limits& lim,
-                    const std::vector<std::pair<std::string, T>>& watch, bool exact) {
-  ClosedStepper<W> st(e, u, solve_options(lim));
-  Outcome<W> o = project_exact<W>(st, starts, lim);
-  if (o.error) throw RuntimeError{o.error_loc, o.error_message};
+Policy policy_from(ClosedStepper<W>& st, belief::Updater<W>& u, Outcome<W>& o,
+                   const std::vector<std::pair<std::string, T>>& watch, bool exact) {
   Policy pol;
   st.add_solve_stats(o.stats);
   pol.stats = o.stats;
@@ -91,6 +97,21 @@ Policy build_policy(semantics::Engine& e, belief::Updater<W>& u, const std::vect
     pol.nodes[at] = std::move(n);
   }
   return pol;
+}
+
+}  // namespace
+
+template <class W>
+Policy build_policy(semantics::Engine& e, belief::Updater<W>& u, const std::vector<Start>& starts, const Limits& lim,
+                    const std::vector<std::pair<std::string, T>>& watch, bool exact) {
+  ClosedStepper<W> st(e, u, solve_options(lim));
+  Outcome<W> o = project_exact<W>(st, starts, lim);
+  if (o.error) return failed_policy(RuntimeError{o.error_loc, o.error_message});
+  try {
+    return policy_from(st, u, o, watch, exact);
+  } catch (RuntimeError& err) {  // the engine's, evaluating a --watch belief: a value from here up
+    return failed_policy(std::move(err));
+  }
 }
 
 template Policy build_policy<double>(semantics::Engine&, belief::Updater<double>&, const std::vector<Start>&,

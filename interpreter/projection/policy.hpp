@@ -44,11 +44,12 @@ struct Policy {
   std::vector<PolicyEdge> roots;  // the first choice points
   std::vector<PolicyNode> nodes;  // in breadth-first order from the roots
   Stats stats;
+  std::optional<semantics::RuntimeError> error;  // a mistake in the program (nothing else is meaningful then)
 };
 
 // Projects `starts` (closed loop, configurations withPol(World, Controller)
 // with the controller's belief as aux) and collects the policy. Exact
-// fractions when `exact`. Throws semantics::RuntimeError.
+// fractions when `exact`. An error is the policy's (Policy::error).
 template <class W>
 Policy build_policy(semantics::Engine& e, belief::Updater<W>& u, const std::vector<Start>& starts, const Limits& lim,
                     const std::vector<std::pair<std::string, T>>& watch, bool exact);

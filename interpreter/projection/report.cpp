@@ -19,9 +19,11 @@ struct DistLess {
 
 }  // namespace
 
+namespace {
+
 template <class W>
-Sums<W> query_sums(semantics::Engine& e, const Outcome<W>& o, const std::vector<QuerySpec>& qs,
-                   const std::function<const semantics::BeliefView*(const void*)>& bel) {
+Sums<W> sums_of(semantics::Engine& e, const Outcome<W>& o, const std::vector<QuerySpec>& qs,
+                const std::function<const semantics::BeliefView*(const void*)>& bel) {
   Sums<W> r;
   r.final = o.final;
   r.blocked = o.blocked;
@@ -47,10 +49,13 @@ Sums<W> query_sums(semantics::Engine& e, const Outcome<W>& o, const std::vector<
           Num v = e.number_value(form.expr, f.s);
           if constexpr (std::is_same_v<W, Rational>) {
             // An overflow made the value a double; only finite ones have a fraction.
-            if (!v.exact() && !std::isfinite(v.to_double()))
-              throw semantics::RuntimeError{support::Loc{}, "the query '" + q.name + "' has the value " +
+            if (!v.exact() && !std::isfinite(v.to_double())) {
+              e.set_belief(saved);
+              r.error = semantics::RuntimeError{support::Loc{}, "the query '" + q.name + "' has the value " +
                                                                     v.to_string() + " in a final state (an overflow), " +
                                                                     "which --exact cannot add up; drop --exact"};
+              return r;
+            }
           }
           qsum.acc += f.w * support::weight_from<W>(v);
           break;
@@ -74,9 +79,28 @@ Sums<W> query_sums(semantics::Engine& e, const Outcome<W>& o, const std::vector<
   return r;
 }
 
+}  // namespace
+
+template <class W>
+Sums<W> query_sums(semantics::Engine& e, const Outcome<W>& o, const std::vector<QuerySpec>& qs,
+                   const std::function<const semantics::BeliefView*(const void*)>& bel) {
+  Sums<W> r;
+  if ((r.error = error_of(o))) return r;
+  const semantics::BeliefView* saved = e.belief();
+  try {
+    return sums_of(e, o, qs, bel);
+  } catch (semantics::RuntimeError& err) {  // the engine's error evaluating a query: a value from here up
+    e.set_belief(saved);
+    r.error = std::move(err);
+    return r;
+  }
+}
+
 template <class W>
 Report report_from_sums(const domain::Domain& d, const std::vector<Sums<W>>& parts, const std::vector<QuerySpec>& qs,
                         bool exact) {
+  for (auto& p : parts)
+    if (p.error) return failed_report(*p.error);
   Report r;
   W final{}, blocked{}, cut{};
   std::vector<W> acc(qs.size()), cond(qs.size());

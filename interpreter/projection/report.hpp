@@ -52,7 +52,25 @@ struct Report {
   // adds 0; several solves on one run add up); nullopt without solve.
   std::optional<double> policy_value;
   std::string policy_value_exact;
+  // The projection stopped at a mistake in the program (LANGUAGE.md: a
+  // runtime error): the message and where; nothing else is meaningful then.
+  // The drivers hand it up as a value and the CLI prints it.
+  std::optional<semantics::RuntimeError> error;
 };
+
+// A report of a projection that stopped at `err`.
+inline Report failed_report(semantics::RuntimeError err) {
+  Report r;
+  r.error = std::move(err);
+  return r;
+}
+
+// The error an outcome carries, if any.
+template <class W>
+std::optional<semantics::RuntimeError> error_of(const Outcome<W>& o) {
+  if (!o.error) return std::nullopt;
+  return semantics::RuntimeError{o.error_loc, o.error_message};
+}
 
 // The additive parts of a report: masses and, per query, the mass where a
 // formula holds or the sum of w * value (for expectations), restricted to
@@ -73,18 +91,22 @@ struct Sums {
   ExplainSums<W> explain;
   W policy{};  // sum of mass * value over the solves begun
   bool has_policy = false;
+  std::optional<semantics::RuntimeError> error;  // as Report::error (the part's outcome, or a query's value)
 };
 
 template <class W>
 Sums<W> query_sums(semantics::Engine& e, const Outcome<W>& o, const std::vector<QuerySpec>& qs,
                    const std::function<const semantics::BeliefView*(const void*)>& bel);
-// Adds the parts in order (so a fixed order gives bit-identical results) and normalises.
+// An outcome with an error gives sums with that error; so does a query whose
+// value is a runtime error in a final state.
+// Adds the parts in order (so a fixed order gives bit-identical results) and
+// normalises; the first part with an error makes the report that error.
 template <class W>
 Report report_from_sums(const domain::Domain& d, const std::vector<Sums<W>>& parts, const std::vector<QuerySpec>& qs,
                         bool exact);
 
 // Evaluates in each final configuration's state (with its belief, if `bel`
-// is given, for bel/btest queries). Throws semantics::RuntimeError.
+// is given, for bel/btest queries). An error is the report's error.
 template <class W>
 Report make_report(semantics::Engine& e, const Outcome<W>& o, const std::vector<QuerySpec>& qs, bool exact,
                    const std::function<const semantics::BeliefView*(const void*)>& bel);

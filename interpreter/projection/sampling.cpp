@@ -64,7 +64,7 @@ double uniform(std::mt19937_64& g) { return uniform01(g); }
 
 void worker(const domain::Domain& d, const std::vector<std::pair<Num, State>>& init, T prog, const Limits& lim,
             const std::vector<QuerySpec>& qs, const std::vector<QueryForm>& forms, const SampleOptions& opt,
-            std::atomic<uint64_t>& next, Acc& acc, std::string& error, support::Loc& eloc, std::mutex& em,
+            std::atomic<uint64_t>& next, Acc& acc, std::optional<RuntimeError>& error, std::mutex& em,
             std::atomic<uint64_t>& done, std::exception_ptr& other) {
   // Every worker interns into its own generation: no locks, and in plain
   // projection the terms of finished runs are collected between runs.
@@ -106,8 +106,15 @@ void worker(const domain::Domain& d, const std::vector<std::pair<Num, State>>& i
     ++acc.stats.collections;
     threshold = std::max<size_t>(lim.collect_min, 2 * young());
   };
+  // The first error of any worker ends the sampling (the other workers stop
+  // before their next run).
+  auto stop_with = [&](const RuntimeError& err) {
+    std::lock_guard<std::mutex> l(em);
+    if (!error) error = err;
+    next = opt.samples;
+  };
   try {
-    for (;;) {
+    for (bool stopped = false; !stopped;) {
       collect_if_due(nullptr);
       uint64_t i = next.fetch_add(1);
       if (i >= opt.samples) break;
@@ -129,7 +136,10 @@ void worker(const domain::Domain& d, const std::vector<std::pair<Num, State>>& i
         ++acc.stats.configurations;
         switch (m.kind) {
           case RunWalker::Kind::Error:
-            throw *res.error;
+            stop_with(*res.error);
+            stopped = true;
+            going = false;
+            break;
           case RunWalker::Kind::Final: {
             ++acc.final;
             belief::View<double> view(u, static_cast<belief::Belief<double>>(res.at.aux));
@@ -189,15 +199,10 @@ void worker(const domain::Domain& d, const std::vector<std::pair<Num, State>>& i
             break;
         }
       }
-      ++done;
+      if (!stopped) ++done;
     }
-  } catch (const RuntimeError& ex) {
-    std::lock_guard<std::mutex> l(em);
-    if (error.empty()) {
-      error = ex.message;
-      eloc = ex.loc;
-    }
-    next = opt.samples;
+  } catch (const RuntimeError& ex) {  // the engine's, evaluating a query or drawing a start: a value from here up
+    stop_with(ex);
   } catch (...) {  // anything else (out of memory...): stop, rethrow after the join
     std::lock_guard<std::mutex> l(em);
     if (!other) other = std::current_exception();
@@ -216,14 +221,13 @@ Report project_sampled(const domain::Domain& d, const std::vector<std::pair<Num,
   for (auto& q : qs) forms.push_back(query_form(d, q.expr));
   std::atomic<uint64_t> next{0}, done{0};
   std::vector<Acc> accs(opt.threads);
-  std::string error;
-  support::Loc eloc;
+  std::optional<RuntimeError> error;
   std::mutex em;
   std::exception_ptr other;
   std::vector<std::thread> ths;
   const unsigned threads = static_cast<unsigned>(std::min<uint64_t>(opt.threads, opt.samples));  // no idle workers
   for (unsigned t = 1; t < threads; ++t)
-    ths.emplace_back([&, t] { worker(d, init, prog, lim, qs, forms, opt, next, accs[t], error, eloc, em, done, other); });
+    ths.emplace_back([&, t] { worker(d, init, prog, lim, qs, forms, opt, next, accs[t], error, em, done, other); });
   std::atomic<bool> finished{false};
   std::thread progress;
   if (opt.progress) {
@@ -241,12 +245,12 @@ Report project_sampled(const domain::Domain& d, const std::vector<std::pair<Num,
       if (shown) std::fprintf(stderr, "\r%60s\r", "");
     });
   }
-  worker(d, init, prog, lim, qs, forms, opt, next, accs[0], error, eloc, em, done, other);
+  worker(d, init, prog, lim, qs, forms, opt, next, accs[0], error, em, done, other);
   for (auto& th : ths) th.join();
   finished = true;
   if (progress.joinable()) progress.join();
   if (other) std::rethrow_exception(other);
-  if (!error.empty()) throw RuntimeError{eloc, error};
+  if (error) return failed_report(*error);
   Acc all;
   all.hits.assign(qs.size(), 0);
   all.sum.assign(qs.size(), 0);

@@ -25,7 +25,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     lim.max_steps = 200;
     lim.max_configs = 2000;
     try {
-      auto init = projection::initial_situations(e, lim.max_configs);
+      auto is = projection::initial_situations(e, lim.max_configs);
+      if (is.error) return;  // a located error in the user's program: fine
+      auto& init = is.situations;
       ast::T mainp = ast::atom("main");
       ast::T prog = d.has_processes() ? ast::compound("withPol", {ast::atom(ast::names().kernel), mainp}) : mainp;
       projection::PlainStepper st(e);

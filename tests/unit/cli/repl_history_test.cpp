@@ -48,7 +48,9 @@ TEST_CASE("replay_events: the paper's 70/73 after an ok, and back to 0.3 after :
   pgtest::World w(pgtest::read_file(pgtest::repo_file("programs/shipreject.pg")));
   REQUIRE(w.ok());
   pg::belief::Updater<double> u(w.eng());
-  auto b0 = u.initial(pg::projection::initial_situations(w.eng()));
+  auto init = pg::projection::initial_situations(w.eng());
+  REQUIRE_FALSE(init.error);
+  auto b0 = u.initial(init.situations);
   T fl = term("fl"), good = term("neg(fl)");
   CHECK(u.bel(b0, fl) == Approx(0.3));
 
