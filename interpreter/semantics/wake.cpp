@@ -67,18 +67,25 @@ bool Engine::linear(T e, State s, Num& a, TNum& b) {
       if (!t_div(b1, TNum{Num(0), d}, s, b)) fail(e, "division by zero in '" + show(e) + "'");
       return true;
     }
-    default: {
-      T v = value_at(e, s, nullptr);
-      a = Num(0);
-      if (is_now(v)) {
-        b = TNum{Num(1), v->arg(0)->num};
-        return true;
-      }
-      if (!v->is_num()) return false;
-      b = TNum{Num(0), v->num};
-      return true;
-    }
+    case Op::User: case Op::Nil: case Op::Cons: case Op::Test: case Op::If: case Op::While:
+    case Op::Prob: case Op::WithPol: case Op::Conc: case Op::Let: case Op::Foreach: case Op::Print:
+    case Op::Solve: case Op::Solving: case Op::Ndet: case Op::PickBest: case Op::True:
+    case Op::False: case Op::And: case Op::Or: case Op::Neg: case Op::Implies: case Op::Equiv:
+    case Op::Eq: case Op::Neq: case Op::Lt: case Op::Le: case Op::Gt: case Op::Ge: case Op::Some:
+    case Op::All: case Op::Bel: case Op::BTest: case Op::Colon: case Op::Assign: case Op::Reg:
+    case Op::Send: case Op::Reply: case Op::TUpdate: case Op::TossHead: case Op::TossTail:
+    case Op::SetF: case Op::ClipF: case Op::AssignF:
+      break;
   }
+  T v = value_at(e, s, nullptr);
+  a = Num(0);
+  if (is_now(v)) {
+    b = TNum{Num(1), v->arg(0)->num};
+    return true;
+  }
+  if (!v->is_num()) return false;
+  b = TNum{Num(0), v->num};
+  return true;
 }
 
 void Engine::collect_thresholds(T f, State s, std::vector<TNum>& out) {
@@ -118,7 +125,13 @@ void Engine::collect_thresholds(T f, State s, std::vector<TNum>& out) {
     case Op::Equiv:
       for (T a : f->args()) collect_thresholds(a, s, out);
       return;
-    default:
+    case Op::User: case Op::Nil: case Op::Cons: case Op::Test: case Op::If: case Op::While:
+    case Op::Prob: case Op::WithPol: case Op::Conc: case Op::Let: case Op::Foreach: case Op::Print:
+    case Op::Solve: case Op::Solving: case Op::Ndet: case Op::PickBest: case Op::True:
+    case Op::False: case Op::Bel: case Op::BTest: case Op::Add: case Op::Sub: case Op::Mul:
+    case Op::Div: case Op::Minus: case Op::Colon: case Op::Assign: case Op::Start: case Op::Reg:
+    case Op::Send: case Op::Reply: case Op::TUpdate: case Op::TossHead: case Op::TossTail:
+    case Op::SetF: case Op::ClipF: case Op::AssignF:
       return;
   }
 }
