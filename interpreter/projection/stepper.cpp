@@ -36,9 +36,10 @@ Resolution PlainStepper::resolve(const Config& c) {
   // go the absolute way.
   if (!now.exact() || !(std::fabs(now.to_double()) < 1e12)) return resolve_absolute(c);
   Key key{c.prog, c.s->fl};
-  if (auto it = cache_.find(key); it != cache_.end() && it->second.valid.contains(now)) {
+  Slot* sl = cache_bits_ ? &slot(key) : nullptr;
+  if (sl && sl->gen == cache_gen_ && sl->key == key && sl->entry.valid.contains(now)) {
     ++hits_;
-    const Entry& en = it->second;
+    const Entry& en = sl->entry;
     Resolution r;
     r.kind = en.kind;
     r.at = Config{en.at_prog, c.s, c.aux, c.steps};
@@ -100,8 +101,38 @@ Resolution PlainStepper::resolve(const Config& c) {
     if (!(r.ch[i].c.s->start.identical(now))) return r;  // a step that moved the clock
     en.ch[i] = CachedChild{r.ch[i].p, r.ch[i].c.prog, r.ch[i].c.s->fl, r.ch[i].action};
   }
-  cache_[key] = en;
+  store(key, en);
   return r;
+}
+
+void PlainStepper::prune_dead() {
+  for (Slot& sl : cache_) {
+    if (sl.gen != cache_gen_) continue;
+    ast::gc::mark(sl.key.prog);
+    semantics::state_gc::mark(sl.key.fl);
+    ast::gc::mark(sl.entry.at_prog);
+    for (int i = 0; i < sl.entry.n; ++i) {
+      ast::gc::mark(sl.entry.ch[i].prog);
+      semantics::state_gc::mark(sl.entry.ch[i].fl);
+      if (sl.entry.ch[i].action) ast::gc::mark(sl.entry.ch[i].action);
+    }
+  }
+  e_.prune_dead();
+}
+
+void PlainStepper::store(const Key& k, const Entry& en) {
+  // 2^10 slots at first; four times as many while the cache answers at
+  // least one resolution in four and more were stored than it holds.
+  if (!cache_bits_ || (cache_bits_ < 16 && stores_ > 2 * cache_.size() && hits_ * 4 > misses_)) {
+    cache_bits_ = cache_bits_ ? cache_bits_ + 2 : 10;
+    cache_.assign(size_t{1} << cache_bits_, Slot{});
+    stores_ = 0;
+  }
+  ++stores_;
+  Slot& sl = slot(k);
+  sl.key = k;
+  sl.gen = cache_gen_;
+  sl.entry = en;
 }
 
 Resolution& from_walk(semantics::Walk&& w, const Config& c, Resolution& r) {

@@ -96,10 +96,8 @@ class PlainStepper : public Stepper {
   semantics::Engine& engine() override { return e_; }
   // Not with a belief set: bel(F) would cache young formulas in the Updater.
   bool collectable() const override { return e_.belief() == nullptr; }
-  void prune_dead() override {
-    cache_.clear();
-    e_.prune_dead();
-  }
+  // The cached resolutions are roots of the collection (the cache is bounded).
+  void prune_dead() override;
   T absolute(T prog, const Num& now) override { return rel_ ? e_.absolute(prog, now) : prog; }
   // Resolutions answered from the cache, and computed (relative mode).
   uint64_t cache_hits() const { return hits_; }
@@ -133,9 +131,20 @@ class PlainStepper : public Stepper {
     int n = 0;
     CachedChild ch[2];
   };
+  // A direct-mapped cache (a later resolution takes an earlier one's slot),
+  // emptied in O(1) by a new generation; it grows while it pays.
+  struct Slot {
+    Key key{nullptr, nullptr};
+    uint64_t gen = 0;
+    Entry entry;
+  };
+  Slot& slot(const Key& k) { return cache_[KeyHash()(k) * 0x9e3779b97f4a7c15ull >> (64 - cache_bits_)]; }
+  void store(const Key& k, const Entry& en);
   semantics::Engine& e_;
   bool rel_;
-  std::unordered_map<Key, Entry, KeyHash> cache_;
+  std::vector<Slot> cache_;
+  unsigned cache_bits_ = 0;
+  uint64_t cache_gen_ = 1, stores_ = 0;
   uint64_t hits_ = 0, misses_ = 0;
 };
 

@@ -161,17 +161,18 @@ int Engine::t_cmp(const TNum& a, const TNum& b, State s, bool tolerant) {
 
 namespace {
 
+// t with leaf(x) for each subterm x for which it is not null. Programs are
+// trees read from the source (their shared subterms are few and small), so
+// no memo.
 template <class Leaf>
-T rebuild(T t, Leaf&& leaf, bool fold, std::unordered_map<T, T>& memo) {
+T rebuild(T t, Leaf&& leaf, bool fold) {
   if (t->kind != ast::Kind::Compound) return t;
   if (T l = leaf(t)) return l;
-  auto it = memo.find(t);
-  if (it != memo.end()) return it->second;
   ast::ArgBuf outbuf(t->arity);
   T* out = outbuf.data();
   bool changed = false;
   for (uint32_t i = 0; i < t->arity; ++i) {
-    out[i] = rebuild(t->arg(i), leaf, fold, memo);
+    out[i] = rebuild(t->arg(i), leaf, fold);
     changed = changed || out[i] != t->arg(i);
   }
   T r = t;
@@ -187,7 +188,6 @@ T rebuild(T t, Leaf&& leaf, bool fold, std::unordered_map<T, T>& memo) {
     if (!r && fold && t->arity == 1 && t->op == Op::Minus && out[0]->is_num()) r = ast::number(-out[0]->num);
     if (!r) r = ast::compound_at(t->name, std::span<const T>(out, t->arity), t->occ);
   }
-  memo.emplace(t, r);
   return r;
 }
 
@@ -198,17 +198,13 @@ T Engine::shift(T prog, const Num& delta) {
   ShiftKey key{prog, delta};
   auto it = shift_cache_.find(key);
   if (it != shift_cache_.end()) return it->second;
-  std::unordered_map<T, T> memo;
-  T r = rebuild(
-      prog, [&](T t) -> T { return is_now(t) ? now_term(t->arg(0)->num - delta) : nullptr; }, false, memo);
+  T r = rebuild(prog, [&](T t) -> T { return is_now(t) ? now_term(t->arg(0)->num - delta) : nullptr; }, false);
   shift_cache_.emplace(key, r);
   return r;
 }
 
 T Engine::absolute(T prog, const Num& now) {
-  std::unordered_map<T, T> memo;
-  return rebuild(
-      prog, [&](T t) -> T { return is_now(t) ? ast::number(now + t->arg(0)->num) : nullptr; }, true, memo);
+  return rebuild(prog, [&](T t) -> T { return is_now(t) ? ast::number(now + t->arg(0)->num) : nullptr; }, true);
 }
 
 }  // namespace pg::semantics

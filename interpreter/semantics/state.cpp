@@ -229,7 +229,11 @@ void mark(State s) {
   Shared& t = tables();
   if (s->id < t.st.gen.young_from || s->marked) return;
   s->marked = true;
-  Fluents f = s->fl;
+  mark(s->fl);
+}
+
+void mark(Fluents f) {
+  Shared& t = tables();
   if (f->id < t.fl.gen.young_from || f->marked) return;
   f->marked = true;
   for (auto& [k, v] : f->kv) {

@@ -82,6 +82,8 @@ void close();
 size_t young_count();
 // Marks s and the young terms in it.
 void mark(State s);
+// Marks a fluent part and the young terms in it.
+void mark(Fluents f);
 bool dead(State s);
 size_t sweep();
 }  

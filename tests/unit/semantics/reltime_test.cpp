@@ -1,0 +1,210 @@
+// Unit tests of relative time (semantics/reltime.cpp, docs/architecture.md
+// "Relative time"): the '$now'(k) terms, shifting and making programs
+// absolute, the validity of comparisons, and the relative stepper's cached
+// resolutions against the absolute engine, exactly, on programs whose
+// numbers are computed by hand.
+#include <catch2/catch.hpp>
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "../support/test_helpers.hpp"
+#include "projection/exact.hpp"
+#include "projection/stepper.hpp"
+#include "support/weight.hpp"
+
+using namespace pg;
+using pg::ast::T;
+using pg::semantics::State;
+using pg::projection::Limits;
+using pg::projection::Outcome;
+using pg::projection::PlainStepper;
+using pg::projection::Start;
+using pg::support::Num;
+using pg::support::Rational;
+using pgtest::term;
+using pgtest::World;
+
+namespace {
+
+std::vector<Start> starts_for(World& w, T prog) {
+  std::vector<Start> st;
+  for (auto& [wt, s] : w.eng().initial_states()) st.push_back(Start{wt, projection::Config{prog, s, nullptr, 0}});
+  return st;
+}
+
+// Final mass by the printed value of expression `expr` in the final states.
+std::map<std::string, Rational> finals_by(World& w, const Outcome<Rational>& o, const char* expr) {
+  std::map<std::string, Rational> m;
+  for (auto& f : o.finals) m[ast::show(w.eng().value(term(expr), f.s))] += f.w;
+  return m;
+}
+
+const char* kDomain = R"pg(
+fluent(heads, number).
+fluent(last, number).
+fluent(done).
+action(up, [heads := heads + 1]).
+action(down).
+action(stamp, [last := start]).
+action(finish, [done := true]).
+% The coin loop counting heads.
+proc(coins(N), while(start < N, [prob(0.5, up, down), waitTime(1)])).
+% Waits of a tenth of a second, an absolute deadline, and a stored time.
+proc(tenths, [waitTime(0.1), prob(0.5, up, down), waitTime(0.2), stamp, ?(start >= 2), prob(0.5, up, down)]).
+% Two waits in parallel: the earlier one wakes first.
+proc(race, conc([waitTime(3), up], [waitTime(2), prob(0.5, up, down), waitTime(2), finish])).
+% A loop whose body waits a time that depends on the state.
+proc(slow(N), while(start < N, [prob(0.5, up, down), waitTime(heads + 1)])).
+)pg";
+
+}  // namespace
+
+TEST_CASE("reltime: start is '$now'(0) in relative mode, shift and absolute undo each other", "[reltime]") {
+  World w(kDomain);
+  INFO(w.errors());
+  REQUIRE(w.ok());
+  auto& e = w.eng();
+  State s5 = w.s0(Num(5));
+  e.set_relative(true);
+  e.begin_validity(Num(5));
+  T v = e.value_rel(term("start + 1"), s5);
+  CHECK(e.is_now(v));
+  CHECK(v->arg(0)->num == Num(1));
+  // value() is always absolute: 5 + 1.
+  CHECK(e.value(term("start + 1"), s5)->num == Num(6));
+  e.set_relative(false);
+  CHECK(e.value_rel(term("start + 1"), s5)->num == Num(6));
+
+  // ?(start >= $now(0) + 1) at time 5 is ?(start >= 6), folded as
+  // substitution folds; a jump by 1 makes it ?(start >= $now(-1) + 1).
+  T args[1] = {ast::number(Num(0))};
+  T now0 = ast::compound(ast::sym("$now"), args);
+  T plus[2] = {now0, ast::number(Num(1))};
+  T cmp[2] = {ast::names().t_start, ast::compound(ast::sym("+"), plus)};
+  T test_args[1] = {ast::compound(ast::sym(">="), cmp)};
+  T prog = ast::compound(ast::sym("?"), test_args);
+  CHECK(e.absolute(prog, Num(5)) == term("?(start >= 6)"));
+  T shifted = e.shift(prog, Num(1));
+  CHECK(ast::show(shifted) == "?(start>='$now'(-1)+1)");
+  CHECK(e.absolute(shifted, Num(6)) == term("?(start >= 6)"));
+  CHECK(e.shift(prog, Num(0)) == prog);
+}
+
+TEST_CASE("reltime: the validity of a comparison with relative time", "[reltime]") {
+  World w(kDomain);
+  REQUIRE(w.ok());
+  auto& e = w.eng();
+  e.set_relative(true);
+  {
+    // start < 10 at time 3 (exact arithmetic): holds for every now < 10
+    // (and at most twice the magnitude: |now| <= 8).
+    support::set_exact_arithmetic(true);
+    e.begin_validity(Num(3));
+    CHECK(e.holds(term("start < 10"), w.s0(Num(3))));
+    const auto& v = e.validity();
+    CHECK_FALSE(v.point);
+    CHECK(v.contains(Num(3)));
+    CHECK(v.contains(Num(8)));
+    CHECK_FALSE(v.contains(Num(9)));
+    CHECK_FALSE(v.contains(Num(-9)));
+    // start = 3 holds only at 3.
+    e.begin_validity(Num(3));
+    CHECK(e.holds(term("start = 3"), w.s0(Num(3))));
+    CHECK(e.validity().point);
+    // start >= start: the same at every time.
+    e.begin_validity(Num(3));
+    CHECK(e.holds(term("start >= start"), w.s0(Num(3))));
+    CHECK(e.validity().contains(Num(-8)));
+    CHECK(e.validity().contains(Num(8)));
+    support::set_exact_arithmetic(false);
+  }
+  {
+    // Double mode: the bound keeps clear of the comparison's tolerance.
+    e.begin_validity(Num(3));
+    CHECK(e.holds(term("start < 4"), w.s0(Num(3))));
+    const auto& v = e.validity();
+    CHECK_FALSE(v.point);
+    CHECK(v.contains(Num(3)));
+    CHECK(v.contains(Num::ratio(3999, 1000)));
+    CHECK_FALSE(v.contains(Num(4)));
+  }
+  e.set_relative(false);
+}
+
+TEST_CASE("reltime: the relative stepper gives the absolute engine's results exactly", "[reltime]") {
+  World w(kDomain);
+  INFO(w.errors());
+  REQUIRE(w.ok());
+  struct Case {
+    const char* prog;
+    const char* expr;
+  };
+  for (Case c : {Case{"coins(12)", "heads"}, Case{"tenths", "heads"}, Case{"tenths", "last"},
+                 Case{"race", "heads"}, Case{"slow(9)", "heads"}, Case{"slow(9)", "start"}}) {
+    INFO(c.prog << " by " << c.expr);
+    auto starts = starts_for(w, term(c.prog));
+    Limits lim;
+    lim.collect_min = 16;  // collect often: the cache's terms are roots
+    semantics::Engine ea(w.d), er(w.d);
+    PlainStepper abs(ea, false), rel(er, true);
+    auto oa = projection::project_exact<Rational>(abs, starts, lim);
+    auto orl = projection::project_exact<Rational>(rel, starts, lim);
+    REQUIRE_FALSE(oa.error);
+    REQUIRE_FALSE(orl.error);
+    CHECK(orl.final == oa.final);
+    CHECK(orl.blocked == oa.blocked);
+    CHECK(orl.cut == oa.cut);
+    CHECK(finals_by(w, orl, c.expr) == finals_by(w, oa, c.expr));
+    CHECK(orl.stats.configurations == oa.stats.configurations);
+    CHECK(orl.stats.merges == oa.stats.merges);
+    if (std::string(c.prog) == "coins(12)") CHECK(rel.cache_hits() > 0);
+  }
+}
+
+TEST_CASE("reltime: hand values through the cache", "[reltime]") {
+  World w(kDomain);
+  REQUIRE(w.ok());
+  PlainStepper st(w.eng(), true);
+  Limits lim;
+  {
+    // P(heads = 5) after 10 fair coins = C(10,5)/2^10 = 252/1024 = 63/256.
+    auto o = projection::project_exact<Rational>(st, starts_for(w, term("coins(10)")), lim);
+    REQUIRE_FALSE(o.error);
+    auto m = finals_by(w, o, "heads");
+    CHECK(m["5"] == Rational(63, 256));
+    CHECK(m["0"] == Rational(1, 1024));
+    CHECK(m["10"] == Rational(1, 1024));
+  }
+  {
+    // tenths: stamp runs at 0.1 + 0.2 = 0.3 (last = 0.3 = 3/10) whatever the
+    // coins did; ?(start >= 2) then waits until 2. heads: 0, 1, 2 with
+    // 1/4, 1/2, 1/4.
+    auto o = projection::project_exact<Rational>(st, starts_for(w, term("tenths")), lim);
+    REQUIRE_FALSE(o.error);
+    CHECK(o.final == Rational(1));
+    auto last = finals_by(w, o, "last");
+    REQUIRE(last.size() == 1);
+    CHECK(last.begin()->first == "0.3");
+    auto h = finals_by(w, o, "heads");
+    CHECK(h["0"] == Rational(1, 4));
+    CHECK(h["1"] == Rational(1, 2));
+    CHECK(h["2"] == Rational(1, 4));
+    auto t = finals_by(w, o, "start");
+    REQUIRE(t.size() == 1);
+    CHECK(t.begin()->first == "2");
+  }
+  {
+    // race: the second branch wakes at 2 (a coin), the first at 3 (up), the
+    // second again at 4 (finish): heads = 1 + coin, and the end at 4.
+    auto o = projection::project_exact<Rational>(st, starts_for(w, term("race")), lim);
+    REQUIRE_FALSE(o.error);
+    auto h = finals_by(w, o, "heads");
+    CHECK(h["1"] == Rational(1, 2));
+    CHECK(h["2"] == Rational(1, 2));
+    auto t = finals_by(w, o, "start");
+    REQUIRE(t.size() == 1);
+    CHECK(t.begin()->first == "4");
+  }
+}
