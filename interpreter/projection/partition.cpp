@@ -84,16 +84,23 @@ Report project_exact_by_class(const domain::Domain& d, const std::vector<std::pa
   auto t0 = std::chrono::steady_clock::now();
   std::vector<Sums<W>> parts;
   parts.reserve(classes.size());
+  // Relative time pays where configurations of a class come back at later
+  // times; once two classes have shown that they do not, the rest run absolute.
+  uint64_t hits = 0, misses = 0;
+  size_t done = 0;
   for (auto& members : classes) {
     // A generation and an engine of its own (as an exact --threads task):
     // everything the class interned is freed when it ends; only the sums leave.
     semantics::PrivateGeneration private_generation;
     semantics::Engine e(d);
-    PlainStepper st(e, true);
+    PlainStepper st(e, done < 2 || hits * 8 >= misses);
+    ++done;
     std::vector<Start> starts;
     starts.reserve(members.size());
     for (size_t i : members) starts.push_back(Start{init[i].first, Config{prog, init[i].second, nullptr, 0}});
     Outcome<W> o = project_exact<W>(st, starts, lim);
+    hits += st.cache_hits();
+    misses += st.cache_misses();
     Sums<W> part = query_sums<W>(e, o, qs, nullptr);
     if (part.error) return failed_report(*part.error);  // the first class's error ends the projection
     parts.push_back(std::move(part));

@@ -35,8 +35,12 @@ Resolution PlainStepper::resolve(const Config& c) {
   // Relative arithmetic is exact: times that are not (doubles) or are huge
   // go the absolute way.
   if (!now.exact() || !(std::fabs(now.to_double()) < 1e12)) return resolve_absolute(c);
+  // A cache that does not pay (configurations that never come back, as in
+  // exact projection by class) is given up: resolutions are then only
+  // computed, still relative.
+  const bool caching = misses_ < 2048 || hits_ * 8 >= misses_;
   Key key{c.prog, c.s->fl};
-  Slot* sl = cache_bits_ ? &slot(key) : nullptr;
+  Slot* sl = caching && cache_bits_ ? &slot(key) : nullptr;
   if (sl && sl->gen == cache_gen_ && sl->key == key && sl->entry.valid.contains(now)) {
     ++hits_;
     const Entry& en = sl->entry;
@@ -70,6 +74,7 @@ Resolution PlainStepper::resolve(const Config& c) {
   } on{e_};
   e_.set_relative(true);
   e_.begin_validity(now);
+  if (!caching) e_.depends_on_now();  // nothing is recorded
   Resolution r;
   semantics::Walk w;
   try {
@@ -121,10 +126,11 @@ void PlainStepper::prune_dead() {
 }
 
 void PlainStepper::store(const Key& k, const Entry& en) {
-  // 2^10 slots at first; four times as many while the cache answers at
-  // least one resolution in four and more were stored than it holds.
+  // 64 slots at first (a stepper may live for a few hundred resolutions:
+  // exact projection by class); four times as many while the cache answers
+  // at least one resolution in four and more were stored than it holds.
   if (!cache_bits_ || (cache_bits_ < 16 && stores_ > 2 * cache_.size() && hits_ * 4 > misses_)) {
-    cache_bits_ = cache_bits_ ? cache_bits_ + 2 : 10;
+    cache_bits_ = cache_bits_ ? cache_bits_ + 2 : 6;
     cache_.assign(size_t{1} << cache_bits_, Slot{});
     stores_ = 0;
   }
