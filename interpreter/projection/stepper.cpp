@@ -34,7 +34,8 @@ Resolution PlainStepper::resolve(const Config& c) {
   const Num& now = c.s->start;
   // Relative arithmetic is exact: times that are not (doubles) or are huge
   // go the absolute way.
-  if (!now.exact() || !(std::fabs(now.to_double()) < 1e12)) return resolve_absolute(c);
+  static const Num kHuge(int64_t{1000000000000}), kMinusHuge(-int64_t{1000000000000});
+  if (!now.exact() || !(now.compare(kHuge) < 0 && now.compare(kMinusHuge) > 0)) return resolve_absolute(c);
   // A cache that does not pay (configurations that never come back, as in
   // exact projection by class) is given up: resolutions are then only
   // computed, still relative.
@@ -43,13 +44,20 @@ Resolution PlainStepper::resolve(const Config& c) {
   Slot* sl = caching && cache_bits_ ? &slot(key) : nullptr;
   if (sl && sl->gen == cache_gen_ && sl->key == key && sl->entry.valid.contains(now)) {
     ++hits_;
-    const Entry& en = sl->entry;
+    return from_cache(sl->entry, c);
+  }
+  return resolve_miss(c, key, caching);
+}
+
+Resolution PlainStepper::from_cache(const Entry& en, const Config& c) {
+  const Num& now = c.s->start;
+  {
     Resolution r;
     r.kind = en.kind;
     r.at = Config{en.at_prog, c.s, c.aux, c.steps};
     switch (en.kind) {
       case Resolution::Jump:
-        r.time = en.time_c.is_zero() ? en.time_k : en.time_c * now + en.time_k;
+        r.time = en.time_c.is_zero() ? en.time_k : en.time_c == Num(1) ? now + en.time_k : en.time_c * now + en.time_k;
         r.at.s = semantics::with_start(c.s, r.time);
         break;
       case Resolution::Step:
@@ -67,6 +75,10 @@ Resolution PlainStepper::resolve(const Config& c) {
     }
     return r;
   }
+}
+
+Resolution PlainStepper::resolve_miss(const Config& c, const Key& key, bool caching) {
+  const Num& now = c.s->start;
   ++misses_;
   struct On {
     semantics::Engine& e;

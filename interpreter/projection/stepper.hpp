@@ -104,8 +104,6 @@ class PlainStepper : public Stepper {
   uint64_t cache_misses() const { return misses_; }
 
  private:
-  Resolution resolve_plain(const Config& c);
-  Resolution resolve_absolute(const Config& c);
 
   struct Key {
     T prog;
@@ -140,6 +138,11 @@ class PlainStepper : public Stepper {
   };
   Slot& slot(const Key& k) { return cache_[KeyHash()(k) * 0x9e3779b97f4a7c15ull >> (64 - cache_bits_)]; }
   void store(const Key& k, const Entry& en);
+  Resolution resolve_plain(const Config& c);
+  Resolution resolve_absolute(const Config& c);
+  // Kept out of line: the hit path's frame stays small.
+  [[gnu::noinline]] Resolution from_cache(const Entry& en, const Config& c);
+  [[gnu::noinline]] Resolution resolve_miss(const Config& c, const Key& key, bool caching);
   semantics::Engine& e_;
   bool rel_;
   std::vector<Slot> cache_;

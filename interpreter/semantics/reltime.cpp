@@ -142,7 +142,14 @@ int Engine::t_cmp(const TNum& a, const TNum& b, State s, bool tolerant) {
     }
     const double root = -dk.to_double() / dc.to_double(), w = m / std::fabs(dc.to_double());
     const bool below = (r < 0) == (dc.sign() > 0);
-    narrow(Num::inexact(below ? root - w : root + w), below);
+    // The bound as an exact multiple of 2^-20 on the safe side, so that the
+    // cache compares exact numbers.
+    const double scaled = std::ldexp(below ? root - w : root + w, 20);
+    if (!(std::fabs(scaled) < 0x1p62)) {
+      depends_on_now();
+      return r;
+    }
+    narrow(Num::ratio(static_cast<int64_t>(below ? std::floor(scaled) : std::ceil(scaled)), int64_t{1} << 20), below);
     return r;
   }
   if (dc.is_zero()) return r;  // exact: the sign of dk whatever now is
