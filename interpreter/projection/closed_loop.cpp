@@ -16,12 +16,6 @@ using semantics::RuntimeError;
 using semantics::TurnKind;
 using support::Rational;
 
-template <class W>
-T ClosedStepper<W>::decide(belief::Belief<W> b, State s, const semantics::Turn& t, std::vector<uint32_t>& notes) {
-  uint32_t id = solver().decide(b, s->start, t);
-  notes.push_back(id);
-  return t.options[solver().decision(id).best];
-}
 
 bool is_closed_program(T p) { return p->name == ast::names().closed_loop && p->arity == 2; }
 
@@ -70,7 +64,11 @@ Resolution ClosedStepper<W>::resolve(const Config& c) {
       semantics::Walk w = semantics::walk(e_, prog, s);
       e_.set_belief(nullptr);
       r.printed.insert(r.printed.end(), w.printed.begin(), w.printed.end());
-      for (T en : w.entered) r.notes.push_back(kEntryNote | solver().value(b, s->start, en));
+      for (T en : w.entered) {
+        SolveId v = solver().value(b, s->start, en);
+        if (v.error) return failed(std::move(*v.error));
+        r.notes.push_back(kEntryNote | v.id);
+      }
       const T at = rewrap(w.prog);
       r.at = Config{at, s, b, c.steps};
       if (w.error) return failed(std::move(*w.error));
@@ -90,7 +88,11 @@ Resolution ClosedStepper<W>::resolve(const Config& c) {
           if (t.solving.empty())
             return failed(RuntimeError{ast::loc_of(t.choice), "the choice point '" + ast::show(t.choice).substr(0, 60) +
                                                                   "' is outside 'solve': only solve(P, H, U) decides choices"});
-          T next = decide(b, s, t, r.notes);
+          // The best option of the decision (noted for the driver).
+          SolveId d = solver().decide(b, s->start, t);
+          if (d.error) return failed(std::move(*d.error));
+          r.notes.push_back(d.id);
+          T next = t.options[solver().decision(d.id).best];
           if (solver().stopping()) {  // projecting a value: the run ends at its first choice point
             r.kind = Resolution::Final;
             r.at.aux = solver().stop_marker();

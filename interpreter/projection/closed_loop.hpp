@@ -40,10 +40,6 @@ class ClosedStepper : public Stepper {
     return *solver_;
   }
   bool has_solver() const { return solver_ != nullptr; }
-  // Decides the controller's Choice turn `t` (inside a solve: t.solving is
-  // not empty) with belief b in state s: the decision's id (noted in `notes`)
-  // and the program with the best option.
-  T decide(belief::Belief<W> b, State s, const semantics::Turn& t, std::vector<uint32_t>& notes);
   // Decision-node counters of the solver into `st`.
   void add_solve_stats(Stats& st) const {
     if (!solver_) return;

@@ -28,11 +28,11 @@ bool solve_better(double a, double b) { return support::compare_doubles(a, b) > 
 bool solve_better(const Rational& a, const Rational& b) { return a > b; }
 
 template <class W>
-void Solver<W>::count_evaluation(T at) {
+std::optional<RuntimeError> Solver<W>::count_evaluation(T at) {
   if (++evaluations_ > opt_.max_nodes)
-    throw RuntimeError{ast::loc_of(at), "solve: more than " + std::to_string(opt_.max_nodes) +
-                                            " decision nodes: the horizon is too large to solve exactly; give a "
-                                            "shorter horizon, or a larger bound with --max-configs N"};
+    return RuntimeError{ast::loc_of(at), "solve: more than " + std::to_string(opt_.max_nodes) +
+                                             " decision nodes: the horizon is too large to solve exactly; give a "
+                                             "shorter horizon, or a larger bound with --max-configs N"};
   if (opt_.on_progress && (evaluations_ & 63) == 0) {
     auto t = std::chrono::steady_clock::now();
     if (t - last_report_ > std::chrono::seconds(2)) {
@@ -40,38 +40,44 @@ void Solver<W>::count_evaluation(T at) {
       opt_.on_progress(evaluations_, hits_, std::chrono::duration<double>(t - t0_).count());
     }
   }
+  return std::nullopt;
 }
 
 template <class W>
-uint32_t Solver<W>::decide(Belief b, const Num& now, const semantics::Turn& t) {
+SolveId Solver<W>::decide(Belief b, const Num& now, const semantics::Turn& t) {
   Key key{b, t.solving_at, now};
   auto it = decision_index_.find(key);
   uint32_t id;
   if (it != decision_index_.end()) {
     id = it->second;
     if (decisions_[id].busy)
-      throw RuntimeError{ast::loc_of(t.choice), "no progress: the choice point '" + ast::show(t.choice).substr(0, 60) +
-                                                    "' returns to itself at time " + now.to_string() +
-                                                    " with the same belief, without time passing"};
+      return {0, RuntimeError{ast::loc_of(t.choice), "no progress: the choice point '" +
+                                                          ast::show(t.choice).substr(0, 60) + "' returns to itself at time " +
+                                                          now.to_string() + " with the same belief, without time passing"}};
     if (opt_.memo) {
       ++hits_;
-      return id;
+      return {id, std::nullopt};
     }
   } else {
     id = static_cast<uint32_t>(decisions_.size());
     decision_index_.emplace(key, id);
     decisions_.push_back(Decision{b, now, t.solving_at, t.choice, t.labels, {}, 0, false});
   }
-  count_evaluation(t.choice);
+  if (auto err = count_evaluation(t.choice)) return {0, std::move(err)};
   decisions_[id].busy = true;
   std::vector<uint32_t> vals;
   size_t best = 0;
   try {
     for (size_t i = 0; i < t.solving.size(); ++i) {
-      vals.push_back(value(b, now, t.solving[i]));
+      SolveId v = value(b, now, t.solving[i]);
+      if (v.error) {
+        decisions_[id].busy = false;
+        return v;
+      }
+      vals.push_back(v.id);
       if (i > 0 && solve_better(values_[vals[i]].value, values_[vals[best]].value)) best = i;
     }
-  } catch (...) {
+  } catch (...) {  // not a runtime error (out of memory...): the decision is not busy any more
     decisions_[id].busy = false;
     throw;
   }
@@ -79,16 +85,16 @@ uint32_t Solver<W>::decide(Belief b, const Num& now, const semantics::Turn& t) {
   d.busy = false;
   d.values = std::move(vals);
   d.best = best;
-  return id;
+  return {id, std::nullopt};
 }
 
 template <class W>
-uint32_t Solver<W>::value(Belief b, const Num& now, T prog) {
+SolveId Solver<W>::value(Belief b, const Num& now, T prog) {
   Key key{b, prog, now};
   auto it = value_index_.find(key);
   if (it != value_index_.end() && opt_.memo) {
     ++hits_;
-    return it->second;
+    return {it->second, std::nullopt};
   }
   // From each configuration of the belief: the rest of the solve against its
   // process models, the controller keeping its own belief (closed loop).
@@ -102,7 +108,7 @@ uint32_t Solver<W>::value(Belief b, const Num& now, T prog) {
   stopping_ = true;
   Outcome<W> o = project_exact<W>(st_, starts, lim);
   stopping_ = was_stopping;
-  if (o.error) throw RuntimeError{o.error_loc, o.error_message};
+  if (o.error) return {0, RuntimeError{o.error_loc, o.error_message}};
   T u = prog->arg(2);
   W v{};
   const semantics::BeliefView* saved = e_.belief();
@@ -111,6 +117,9 @@ uint32_t Solver<W>::value(Belief b, const Num& now, T prog) {
     for (const auto* ends : {&o.finals, &o.blockeds})
       for (auto& f : *ends)
         if (f.aux != stop_marker()) v += f.w * support::weight_from<W>(e_.number_value(u, f.s));
+  } catch (RuntimeError& err) {  // the engine's, evaluating U: a value from here up
+    e_.set_belief(saved);
+    return {0, std::move(err)};
   } catch (...) {
     e_.set_belief(saved);
     throw;
@@ -131,7 +140,7 @@ uint32_t Solver<W>::value(Belief b, const Num& now, T prog) {
     value_index_.emplace(key, id);
     values_.push_back(std::move(node));
   }
-  return id;
+  return {id, std::nullopt};
 }
 
 template class Solver<double>;

@@ -41,6 +41,14 @@ constexpr uint32_t kEntryNote = 0x80000000u;
 bool solve_better(double a, double b);
 bool solve_better(const support::Rational& a, const support::Rational& b);
 
+// A decision's or a value's id, or the runtime error that stopped its
+// evaluation (then `id` is meaningless): the solver hands errors up as values
+// through its recursion (decide -> value -> the closed stepper -> decide).
+struct SolveId {
+  uint32_t id = 0;
+  std::optional<semantics::RuntimeError> error;
+};
+
 template <class W>
 class Solver {
  public:
@@ -69,11 +77,13 @@ class Solver {
   Solver(semantics::Engine& e, Stepper& st, const SolveOptions& opt) : e_(e), st_(st), opt_(opt) {}
 
   // Decides the controller's Choice turn `t` with belief b at time `now`;
-  // returns the decision's id. Throws semantics::RuntimeError.
-  uint32_t decide(Belief b, const Num& now, const semantics::Turn& t);
+  // returns the decision's id, or the error (too many decision nodes, a
+  // choice point that returns to itself, an option's error).
+  SolveId decide(Belief b, const Num& now, const semantics::Turn& t);
   // The value of running `prog` (solve(P, H, U) or '$solving'(P, End, U))
-  // from belief b at time `now`; returns the value node's id.
-  uint32_t value(Belief b, const Num& now, T prog);
+  // from belief b at time `now`; returns the value node's id, or the error of
+  // its projection or of U's value.
+  SolveId value(Belief b, const Num& now, T prog);
 
   // While a value is being projected, its runs stop at their first choice
   // point (the stepper ends them as final, with the end marker as aux, and
@@ -101,7 +111,8 @@ class Solver {
       return std::hash<const void*>()(k.b) * 31 + std::hash<const void*>()(k.prog) * 7 + k.time.hash();
     }
   };
-  void count_evaluation(T at);  // counts a decision node; throws past the bound
+  // Counts a decision node; the error past the bound.
+  std::optional<semantics::RuntimeError> count_evaluation(T at);
 
   semantics::Engine& e_;
   Stepper& st_;

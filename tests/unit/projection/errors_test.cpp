@@ -86,3 +86,17 @@ TEST_CASE("the drivers hand a run's error up in the report", "[projection][error
   auto pol = projection::build_policy<double>(w.eng(), u, starts, Limits{}, {}, false);
   CHECK(mentions(pol.error, "division by zero"));
 }
+
+TEST_CASE("solve: an error in an option's value comes up through the solver as a value", "[projection][errors]") {
+  // U = 1/n with n = 0 at the end of every option: evaluating it is a
+  // division by zero inside the solver's value of the first option.
+  World w("fluent(n, number). initially(n, 0). action(a). action(b). proc(main, solve(ndet([a, b]), 5, 1 / n)).");
+  REQUIRE(w.ok());
+  auto is = projection::initial_situations(w.eng());
+  REQUIRE_FALSE(is.error);
+  auto r = projection::project_closed_loop<double>(w.eng(), is.situations, term("main"), Limits{}, {}, false, false);
+  CHECK(mentions(r.error, "division by zero"));
+  // The solver's own errors (more decision nodes than --max-configs, a
+  // choice point that returns to itself) take the same way: golden tests
+  // solve/decision_node_limit.pg and solve/runtime_errors.pg.
+}
