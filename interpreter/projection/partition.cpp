@@ -68,7 +68,7 @@ std::vector<std::vector<size_t>> never_meeting_classes(const domain::Domain& d,
   std::map<std::vector<std::pair<T, T>>, size_t> index;
   for (size_t i = 0; i < init.size(); ++i) {
     std::vector<std::pair<T, T>> fixed;
-    for (auto& kv : init[i].second->kv)
+    for (auto& kv : init[i].second->kv())
       if (!changing->count(domain::sig(kv.first->name, kv.first->arity))) fixed.push_back(kv);
     auto [it, fresh] = index.emplace(std::move(fixed), classes.size());
     if (fresh) classes.emplace_back();
@@ -89,7 +89,7 @@ Report project_exact_by_class(const domain::Domain& d, const std::vector<std::pa
     // everything the class interned is freed when it ends; only the sums leave.
     semantics::PrivateGeneration private_generation;
     semantics::Engine e(d);
-    PlainStepper st(e);
+    PlainStepper st(e, true);
     std::vector<Start> starts;
     starts.reserve(members.size());
     for (size_t i : members) starts.push_back(Start{init[i].first, Config{prog, init[i].second, nullptr, 0}});
