@@ -37,12 +37,44 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   add_compile_options(-Wno-restrict)
 endif()
 
+# Start-up time (issue 10): the pgolog executable is linked statically by
+# default, so that a run pays no dynamic loading and relocation of eleven
+# shared libraries (about half of a short run's time; bench/README.md,
+# "Start-up"). Sanitizer and fuzz builds link dynamically.
+option(PGOLOG_STATIC "Link the pgolog executable statically" ON)
+if(PGOLOG_SANITIZE OR PGOLOG_FUZZ)
+  set(PGOLOG_STATIC OFF)
+endif()
+if(PGOLOG_STATIC)
+  set(Boost_USE_STATIC_LIBS ON)
+endif()
+
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 find_package(nlohmann_json REQUIRED)
 find_package(fmt REQUIRED)
+# Debian ships fmt as a shared library only: a static pgolog uses it header-only.
+if(PGOLOG_STATIC)
+  set(PGOLOG_FMT fmt::fmt-header-only)
+else()
+  set(PGOLOG_FMT fmt::fmt)
+endif()
 find_package(Threads REQUIRED)
 find_package(Catch2 REQUIRED)
-find_library(LIBEDIT_LIBRARY NAMES edit)
+if(PGOLOG_STATIC)
+  # The archives, with libedit's own dependencies (named for a static link).
+  find_library(LIBEDIT_STATIC_LIBRARY NAMES libedit.a)
+  find_library(LIBEDIT_TINFO_STATIC NAMES libtinfo.a libncurses.a)
+  find_library(LIBEDIT_BSD_STATIC NAMES libbsd.a)
+  find_library(LIBEDIT_MD_STATIC NAMES libmd.a)
+  if(LIBEDIT_STATIC_LIBRARY AND LIBEDIT_TINFO_STATIC AND LIBEDIT_BSD_STATIC AND LIBEDIT_MD_STATIC)
+    set(PGOLOG_LIBEDIT ${LIBEDIT_STATIC_LIBRARY} ${LIBEDIT_TINFO_STATIC} ${LIBEDIT_BSD_STATIC} ${LIBEDIT_MD_STATIC})
+  endif()
+else()
+  find_library(LIBEDIT_LIBRARY NAMES edit)
+  if(LIBEDIT_LIBRARY)
+    set(PGOLOG_LIBEDIT ${LIBEDIT_LIBRARY})
+  endif()
+endif()
 find_path(LIBEDIT_INCLUDE_DIR NAMES histedit.h)
 
 # The prelude (stdlib/*.pg) is embedded in the binary as a string.
@@ -70,15 +102,18 @@ file(GLOB_RECURSE PGOLOG_CORE_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/interpre
 list(FILTER PGOLOG_CORE_SRC EXCLUDE REGEX "interpreter/(cli|support)/")
 add_library(pgolog_core STATIC ${PGOLOG_CORE_SRC} ${PRELUDE_CPP})
 target_include_directories(pgolog_core PUBLIC ${CMAKE_SOURCE_DIR}/interpreter ${CMAKE_SOURCE_DIR})
-target_link_libraries(pgolog_core PUBLIC pgolog_grammar Boost::boost nlohmann_json::nlohmann_json fmt::fmt Threads::Threads)
+target_link_libraries(pgolog_core PUBLIC pgolog_grammar Boost::boost nlohmann_json::nlohmann_json ${PGOLOG_FMT} Threads::Threads)
 
 file(GLOB PGOLOG_CLI_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/interpreter/cli/*.cpp)
 add_executable(pgolog ${PGOLOG_CLI_SRC})
 target_link_libraries(pgolog PRIVATE pgolog_core Boost::program_options)
-if(LIBEDIT_LIBRARY AND LIBEDIT_INCLUDE_DIR)
+if(PGOLOG_LIBEDIT AND LIBEDIT_INCLUDE_DIR)
   target_include_directories(pgolog PRIVATE ${LIBEDIT_INCLUDE_DIR})
-  target_link_libraries(pgolog PRIVATE ${LIBEDIT_LIBRARY})
+  target_link_libraries(pgolog PRIVATE ${PGOLOG_LIBEDIT})
   target_compile_definitions(pgolog PRIVATE PGOLOG_HAVE_LIBEDIT=1)
+endif()
+if(PGOLOG_STATIC)
+  target_link_options(pgolog PRIVATE -static)
 endif()
 target_compile_definitions(pgolog PRIVATE PGOLOG_VERSION="${PROJECT_VERSION}")
 

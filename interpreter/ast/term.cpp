@@ -28,12 +28,15 @@ namespace pg::ast {
 namespace {
 
 // Names are appended under a lock and read without one: they live in
-// fixed chunks that never move.
+// fixed chunks that never move. The chunk pointers are a zero-initialised
+// static (.bss: no page is touched until used) and a chunk's strings are
+// constructed one by one as names arrive (start-up touches a page of names,
+// not a whole chunk).
 constexpr size_t kChunk = 4096, kMaxChunks = 4096;
+constinit std::atomic<std::string*> sym_chunks[kMaxChunks] = {};
 struct SymTable {
   std::mutex m;
   std::unordered_map<std::string, Sym> ids;
-  std::atomic<std::string*> chunks[kMaxChunks] = {};
   size_t count = 0;
 };
 SymTable& symtab() {
@@ -74,7 +77,9 @@ struct ArgArena {
   size_t used = 0, cap = 0;
   T* alloc(size_t n) {
     if (used + n > cap) {
-      cap = std::max<size_t>(n, 4096);
+      // Blocks double from 64 slots to 4096: a shard that holds a few terms
+      // (most of them, at start-up) touches a fraction of a page, not 32 KiB.
+      cap = std::max<size_t>(n, blocks.empty() ? 64 : std::min<size_t>(cap * 2, 4096));
       blocks.push_back(std::unique_ptr<T[]>(new T[cap]));  // no zeroing: every slot is written
       used = 0;
     }
@@ -229,16 +234,27 @@ struct SmallEntry {
   T a0 = nullptr, a1 = nullptr;
   T node = nullptr;
 };
-constexpr size_t kSmallCache = 1 << 12;
+// It starts at kSmallStart entries and is replaced by one of kSmallCache
+// (empty) after 2 x kSmallStart misses: a short run (start-up) touches 5
+// pages of it instead of 40.
+constexpr size_t kSmallStart = 1 << 9, kSmallCache = 1 << 12;
 thread_local std::unique_ptr<SmallEntry[]> small_cache;
+thread_local size_t small_size = 0, small_misses = 0;
 SmallEntry& small_slot(Sym f, T a0, T a1) {
-  if (!small_cache) small_cache = std::make_unique<SmallEntry[]>(kSmallCache);
+  if (!small_cache) small_cache = std::make_unique<SmallEntry[]>(small_size = kSmallStart);
   uint64_t h = (reinterpret_cast<uintptr_t>(a0) >> 4) * 0x9e3779b97f4a7c15ull ^
                (reinterpret_cast<uintptr_t>(a1) >> 4) * 0xc2b2ae3d27d4eb4full ^ (uint64_t{f} << 32);
-  return small_cache[(h ^ (h >> 29)) & (kSmallCache - 1)];
+  return small_cache[(h ^ (h >> 29)) & (small_size - 1)];
+}
+// Counts a miss; true when the cache was just enlarged (entries taken from
+// small_slot before are gone).
+bool small_miss() {
+  if (small_size == kSmallCache || ++small_misses < 2 * kSmallStart) return false;
+  small_cache = std::make_unique<SmallEntry[]>(small_size = kSmallCache);
+  return true;
 }
 void clear_small_cache() {
-  if (small_cache) std::fill(small_cache.get(), small_cache.get() + kSmallCache, SmallEntry{});
+  if (small_cache) std::fill(small_cache.get(), small_cache.get() + small_size, SmallEntry{});
 }
 
 }  // namespace
@@ -250,15 +266,17 @@ Sym sym(std::string_view name) {
   if (it != t.ids.end()) return it->second;
   size_t id = t.count;
   if (id / kChunk >= kMaxChunks) throw std::length_error("too many distinct names");
-  if (id % kChunk == 0) t.chunks[id / kChunk].store(new std::string[kChunk], std::memory_order_release);
-  t.chunks[id / kChunk].load(std::memory_order_relaxed)[id % kChunk] = std::string(name);
+  if (id % kChunk == 0)  // raw storage, never freed (names live until exit)
+    sym_chunks[id / kChunk].store(static_cast<std::string*>(::operator new(kChunk * sizeof(std::string))),
+                                  std::memory_order_release);
+  new (sym_chunks[id / kChunk].load(std::memory_order_relaxed) + id % kChunk) std::string(name);
   ++t.count;
   t.ids.emplace(std::string(name), static_cast<Sym>(id));
   return static_cast<Sym>(id);
 }
 
 const std::string& sym_name(Sym s) {
-  return symtab().chunks[s / kChunk].load(std::memory_order_acquire)[s % kChunk];
+  return sym_chunks[s / kChunk].load(std::memory_order_acquire)[s % kChunk];
 }
 
 const Names& names() {
@@ -399,6 +417,7 @@ T compound(Sym f, std::span<const T> args) {
     SmallEntry& e = small_slot(f, args[0], a1);
     if (e.node && e.name == f && e.arity == args.size() && e.a0 == args[0] && e.a1 == a1) return e.node;
     T n = intern(Kind::Compound, f, nullptr, args);
+    if (small_miss()) return n;
     e = SmallEntry{f, static_cast<uint32_t>(args.size()), args[0], a1, n};
     return n;
   }

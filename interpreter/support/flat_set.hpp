@@ -24,7 +24,9 @@ inline uint64_t fmix64(uint64_t k) {
 template <class P>
 class FlatSet {
  public:
-  FlatSet() : slots_(64, nullptr), hashes_(64, 0) {}
+  // 8 slots to begin with (the intern tables have dozens of shards, most of
+  // them nearly empty in a short run); clear() and erase_if keep 64.
+  FlatSet() : slots_(8, nullptr), hashes_(8, 0) {}
 
   // Finds the element matching `match` with hash h, or nullptr.
   template <class Match>
