@@ -162,8 +162,9 @@ struct Store {
 };
 
 // The shared intern table is split into shards by hash so that threads
-// (when enabled) rarely wait for each other.
-constexpr size_t kShards = 64;
+// (when enabled) rarely wait for each other. (8, not 64: each shard costs
+// start-up a few allocations and pages, and threads no longer share it.)
+constexpr size_t kShards = 8;
 struct Shard {
   std::mutex m;
   Store store;
@@ -198,7 +199,8 @@ T intern(Kind kind, Sym name, const Num* num, std::span<const T> args, uint32_t 
   Table& tb = table();
   Key k{kind, name, num, args, occ, key_hash(kind, name, num, args, occ)};
   auto match = [&](const Node* n) { return node_matches(n, k); };
-  Shard& sh = tb.shards[k.hash >> 58];
+  Shard& sh = tb.shards[k.hash >> 61];
+  static_assert(kShards == 8, "the shard index is the hash's top 3 bits");
   if (Private* pv = tl_private) {
     // The shared table is frozen while private generations exist: no lock.
     if (const Node* found = sh.store.set.find(k.hash, match)) return found;

@@ -51,7 +51,7 @@ struct Store {
   }
 };
 
-constexpr size_t kShards = 32;
+constexpr size_t kShards = 8;  // (was 32: each shard costs start-up a few allocations and pages)
 struct Shard {
   std::mutex m;
   Store store;
@@ -82,7 +82,8 @@ State intern(StateNode&& n) {
   Table& tb = table();
   Eq eq;
   auto match = [&](const StateNode* x) { return eq(x, &n); };
-  Shard& sh = tb.shards[n.hash >> 59];
+  Shard& sh = tb.shards[n.hash >> 61];
+  static_assert(kShards == 8, "the shard index is the hash's top 3 bits");
   if (Private* pv = tl_private) {
     if (const StateNode* f = sh.store.set.find(n.hash, match)) return f;  // frozen: no lock
     if (const StateNode* f = pv->store.set.find(n.hash, match)) return f;
