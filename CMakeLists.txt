@@ -47,6 +47,7 @@ if(PGOLOG_SANITIZE OR PGOLOG_FUZZ)
 endif()
 if(PGOLOG_STATIC)
   set(Boost_USE_STATIC_LIBS ON)
+  add_compile_options(-ffunction-sections -fdata-sections)
 endif()
 
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
@@ -113,7 +114,10 @@ if(PGOLOG_LIBEDIT AND LIBEDIT_INCLUDE_DIR)
   target_compile_definitions(pgolog PRIVATE PGOLOG_HAVE_LIBEDIT=1)
 endif()
 if(PGOLOG_STATIC)
-  target_link_options(pgolog PRIVATE -static)
+  # --gc-sections drops unreferenced sections (functions, with the flags
+  # below), -z noseparate-code puts the code and the read-only data in one
+  # segment: a short run touches fewer pages (bench/README.md, "Start-up").
+  target_link_options(pgolog PRIVATE -static -Wl,--gc-sections -Wl,-z,noseparate-code)
 endif()
 target_compile_definitions(pgolog PRIVATE PGOLOG_VERSION="${PROJECT_VERSION}")
 
