@@ -25,9 +25,16 @@ bool Engine::is_action(T t) const {
     case Op::ClipF:
     case Op::AssignF:
       return true;
-    default:
-      return action_of(t->name, t->arity) != nullptr;
+    case Op::User: case Op::Nil: case Op::Cons: case Op::Test: case Op::If: case Op::While:
+    case Op::Prob: case Op::WithPol: case Op::Conc: case Op::Let: case Op::Foreach: case Op::Print:
+    case Op::Solve: case Op::Solving: case Op::Ndet: case Op::PickBest: case Op::True:
+    case Op::False: case Op::And: case Op::Or: case Op::Neg: case Op::Implies: case Op::Equiv:
+    case Op::Eq: case Op::Neq: case Op::Lt: case Op::Le: case Op::Gt: case Op::Ge: case Op::Some:
+    case Op::All: case Op::Bel: case Op::BTest: case Op::Add: case Op::Sub: case Op::Mul:
+    case Op::Div: case Op::Minus: case Op::Colon: case Op::Assign: case Op::Start: case Op::Reg:
+      break;
   }
+  return action_of(t->name, t->arity) != nullptr;
 }
 
 T Engine::ground_action(T a, State s) {
@@ -41,27 +48,14 @@ T Engine::ground_action(T a, State s) {
         fail(x, "'" + show(a) + "': '" + show(x) + "' is not a fluent");
       out[i] = fluent_key(x, s, nullptr);
     } else {
-      out[i] = value_at(x, s, nullptr);
+      out[i] = value_abs(x, s, nullptr);
     }
   }
   return ast::compound(a->name, std::span<const T>(out, a->arity));
 }
 
 bool Engine::poss(T g, State s) {
-  switch (g->op) {
-    case Op::TUpdate:  // moving time back is an error in apply(), not a block
-      return true;
-    case Op::Send:
-    case Op::Reply:
-    case Op::TossHead:
-    case Op::TossTail:
-    case Op::SetF:
-    case Op::ClipF:
-    case Op::AssignF:
-      break;
-    default:
-      break;
-  }
+  if (g->op == Op::TUpdate) return true;  // moving time back is an error in apply(), not a block
   auto it = d_.poss.find(domain::sig(g->name, g->arity));
   if (it == d_.poss.end() || it->second.empty()) return true;
   for (auto& p : it->second) {
@@ -92,7 +86,7 @@ void Engine::effects(T eff, State s, std::vector<std::pair<T, T>>& upd) {
     T f = eff->arg(0);
     if (!(f->is_atom() || f->is_compound()) || !d_.fluent(f->name, f->arity))
       fail(eff, "left side of ':=' is not a fluent in '" + show(eff) + "'");
-    upd.push_back({fluent_key(f, s, nullptr), value_at(eff->arg(1), s, nullptr)});
+    upd.push_back({fluent_key(f, s, nullptr), value_abs(eff->arg(1), s, nullptr)});
     return;
   }
   if (eff->op == Op::If) {
@@ -119,6 +113,8 @@ State Engine::apply(T g, State s) {
     case Op::Reply:
       return with_updates(d_, s, {{ast::compound(names().reg, {g->arg(0)}), g->arg(1)}});
     case Op::TUpdate:
+      // The clock moves during a step: relative programs cannot follow.
+      if (rel_) throw RelativeFallback{};
       if (!g->arg(0)->is_num()) fail(g, "tUpdate needs a number");
       if (g->arg(0)->num < s->start)
         fail(g, "tUpdate(" + g->arg(0)->num.to_string() + ") would move time back from " + s->start.to_string());
@@ -132,7 +128,13 @@ State Engine::apply(T g, State s) {
       return with_updates(d_, s, {{g->arg(0), names().t_false}});
     case Op::AssignF:
       return with_updates(d_, s, {{g->arg(0), g->arg(1)}});
-    default:
+    case Op::User: case Op::Nil: case Op::Cons: case Op::Test: case Op::If: case Op::While:
+    case Op::Prob: case Op::WithPol: case Op::Conc: case Op::Let: case Op::Foreach: case Op::Print:
+    case Op::Solve: case Op::Solving: case Op::Ndet: case Op::PickBest: case Op::True:
+    case Op::False: case Op::And: case Op::Or: case Op::Neg: case Op::Implies: case Op::Equiv:
+    case Op::Eq: case Op::Neq: case Op::Lt: case Op::Le: case Op::Gt: case Op::Ge: case Op::Some:
+    case Op::All: case Op::Bel: case Op::BTest: case Op::Add: case Op::Sub: case Op::Mul:
+    case Op::Div: case Op::Minus: case Op::Colon: case Op::Assign: case Op::Start: case Op::Reg:
       break;
   }
   const domain::ActionDecl* ad = action_of(g->name, g->arity);

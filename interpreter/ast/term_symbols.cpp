@@ -1,0 +1,53 @@
+// Symbols: the table of interned names (sym, sym_name).
+#include "ast/term.hpp"
+
+#include <atomic>
+#include <mutex>
+#include <new>
+#include <stdexcept>
+#include <string>
+#include <unordered_map>
+
+namespace pg::ast {
+namespace {
+
+// Names are appended under a lock and read without one: they live in
+// fixed chunks that never move. The chunk pointers are a zero-initialised
+// static (.bss: no page is touched until used) and a chunk's strings are
+// constructed one by one as names arrive (start-up touches a page of names,
+// not a whole chunk).
+constexpr size_t kChunk = 4096, kMaxChunks = 4096;
+constinit std::atomic<std::string*> sym_chunks[kMaxChunks] = {};
+struct SymTable {
+  std::mutex m;
+  std::unordered_map<std::string, Sym> ids;
+  size_t count = 0;
+};
+SymTable& symtab() {
+  static SymTable* t = new SymTable;
+  return *t;
+}
+
+}  // namespace
+
+Sym sym(std::string_view name) {
+  SymTable& t = symtab();
+  std::lock_guard<std::mutex> g(t.m);
+  auto it = t.ids.find(std::string(name));
+  if (it != t.ids.end()) return it->second;
+  size_t id = t.count;
+  if (id / kChunk >= kMaxChunks) throw std::length_error("too many distinct names");
+  if (id % kChunk == 0)  // raw storage, never freed (names live until exit)
+    sym_chunks[id / kChunk].store(static_cast<std::string*>(::operator new(kChunk * sizeof(std::string))),
+                                  std::memory_order_release);
+  new (sym_chunks[id / kChunk].load(std::memory_order_relaxed) + id % kChunk) std::string(name);
+  ++t.count;
+  t.ids.emplace(std::string(name), static_cast<Sym>(id));
+  return static_cast<Sym>(id);
+}
+
+const std::string& sym_name(Sym s) {
+  return sym_chunks[s / kChunk].load(std::memory_order_acquire)[s % kChunk];
+}
+
+}  // namespace pg::ast
