@@ -1,12 +1,6 @@
-// pgolog: the command-line entry point. Runs the real work on a large stack
-// (1 GiB, reserved lazily) so that deeply nested programs give errors, not
-// crashes: the main thread switches to it with swapcontext. Earlier this was
-// a second thread, which cost start-up time for nothing (a clone, a malloc
-// arena of its own, the join); sanitizer builds keep the thread, since ASan
-// does not follow a stack switch without annotations.
+// pgolog: the command-line entry point. Runs the real work on a thread with
+// a large stack so that deeply nested programs give errors, not crashes.
 #include <pthread.h>
-#include <sys/mman.h>
-#include <ucontext.h>
 
 #include <cstring>
 #include <iostream>
@@ -82,54 +76,19 @@ void* thread_main(void* p) {
   return nullptr;
 }
 
-constexpr size_t kStackSize = size_t(1) << 30;
-
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-#define PGOLOG_STACK_THREAD 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || __has_feature(memory_sanitizer)
-#define PGOLOG_STACK_THREAD 1
-#endif
-#endif
-
-#ifdef PGOLOG_STACK_THREAD
-void run_on_large_stack(Args& a) {
-  pthread_attr_t attr;
-  pthread_attr_init(&attr);
-  pthread_attr_setstacksize(&attr, kStackSize);
-  pthread_t th;
-  if (pthread_create(&th, &attr, thread_main, &a) != 0)
-    thread_main(&a);
-  else
-    pthread_join(th, nullptr);
-}
-#else
-ucontext_t g_caller, g_worker;
-Args* g_args = nullptr;
-void worker_entry() { thread_main(g_args); }  // returns to g_caller (uc_link)
-
-void run_on_large_stack(Args& a) {
-  // Reserved, not committed (MAP_NORESERVE); the lowest page is a guard, as
-  // for a thread's stack.
-  void* stack = mmap(nullptr, kStackSize, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
-  if (stack == MAP_FAILED || mprotect(stack, 4096, PROT_NONE) != 0 || getcontext(&g_worker) != 0) {
-    thread_main(&a);
-    return;
-  }
-  g_worker.uc_stack.ss_sp = stack;
-  g_worker.uc_stack.ss_size = kStackSize;
-  g_worker.uc_link = &g_caller;
-  g_args = &a;
-  makecontext(&g_worker, worker_entry, 0);
-  if (swapcontext(&g_caller, &g_worker) != 0) thread_main(&a);
-}
-#endif
-
 }  // namespace
 
 int main(int argc, char** argv) {
   Args a;
   a.argv.assign(argv, argv + argc);
-  run_on_large_stack(a);
+  pthread_attr_t attr;
+  pthread_attr_init(&attr);
+  pthread_attr_setstacksize(&attr, size_t(1) << 30);  // 1 GiB, reserved lazily
+  pthread_t th;
+  if (pthread_create(&th, &attr, thread_main, &a) != 0) {
+    thread_main(&a);
+  } else {
+    pthread_join(th, nullptr);
+  }
   return a.rc;
 }
