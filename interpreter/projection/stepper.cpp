@@ -35,10 +35,15 @@ Resolution PlainStepper::resolve(const Config& c) {
   // Relative arithmetic is exact: times that are not (doubles) or are huge
   // go the absolute way.
   if (!now.exact() || !(std::fabs(now.to_double()) < 1e12)) return resolve_absolute(c);
+  // A cache that does not pay (configurations that never come back, as in
+  // exact projection by class) is given up: resolutions are then only
+  // computed, still relative.
+  const bool caching = misses_ < 2048 || hits_ * 8 >= misses_;
   Key key{c.prog, c.s->fl};
-  if (auto it = cache_.find(key); it != cache_.end() && it->second.valid.contains(now)) {
+  Slot* sl = caching && cache_bits_ ? &slot(key) : nullptr;
+  if (sl && sl->gen == cache_gen_ && sl->key == key && sl->entry.valid.contains(now)) {
     ++hits_;
-    const Entry& en = it->second;
+    const Entry& en = sl->entry;
     Resolution r;
     r.kind = en.kind;
     r.at = Config{en.at_prog, c.s, c.aux, c.steps};
@@ -69,6 +74,7 @@ Resolution PlainStepper::resolve(const Config& c) {
   } on{e_};
   e_.set_relative(true);
   e_.begin_validity(now);
+  if (!caching) e_.depends_on_now();  // nothing is recorded
   Resolution r;
   semantics::Walk w;
   try {
@@ -100,8 +106,39 @@ Resolution PlainStepper::resolve(const Config& c) {
     if (!(r.ch[i].c.s->start.identical(now))) return r;  // a step that moved the clock
     en.ch[i] = CachedChild{r.ch[i].p, r.ch[i].c.prog, r.ch[i].c.s->fl, r.ch[i].action};
   }
-  cache_[key] = en;
+  store(key, en);
   return r;
+}
+
+void PlainStepper::prune_dead() {
+  for (Slot& sl : cache_) {
+    if (sl.gen != cache_gen_) continue;
+    ast::gc::mark(sl.key.prog);
+    semantics::state_gc::mark(sl.key.fl);
+    ast::gc::mark(sl.entry.at_prog);
+    for (int i = 0; i < sl.entry.n; ++i) {
+      ast::gc::mark(sl.entry.ch[i].prog);
+      semantics::state_gc::mark(sl.entry.ch[i].fl);
+      if (sl.entry.ch[i].action) ast::gc::mark(sl.entry.ch[i].action);
+    }
+  }
+  e_.prune_dead();
+}
+
+void PlainStepper::store(const Key& k, const Entry& en) {
+  // 64 slots at first (a stepper may live for a few hundred resolutions:
+  // exact projection by class); four times as many while the cache answers
+  // at least one resolution in four and more were stored than it holds.
+  if (!cache_bits_ || (cache_bits_ < 16 && stores_ > 2 * cache_.size() && hits_ * 4 > misses_)) {
+    cache_bits_ = cache_bits_ ? cache_bits_ + 2 : 6;
+    cache_.assign(size_t{1} << cache_bits_, Slot{});
+    stores_ = 0;
+  }
+  ++stores_;
+  Slot& sl = slot(k);
+  sl.key = k;
+  sl.gen = cache_gen_;
+  sl.entry = en;
 }
 
 Resolution& from_walk(semantics::Walk&& w, const Config& c, Resolution& r) {
