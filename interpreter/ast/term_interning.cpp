@@ -99,7 +99,7 @@ T intern(Kind kind, Sym name, const Num* num, std::span<const T> args, uint32_t 
   Table& tb = table();
   Key k{kind, name, num, args, occ, key_hash(kind, name, num, args, occ)};
   auto match = [&](const Node* n) { return node_matches(n, k); };
-  Shard& sh = tb.shards[k.hash >> 58];
+  Shard& sh = tb.shards[k.hash >> kShardShift];
   if (Private* pv = tl_private) {
     // The shared table is frozen while private generations exist: no lock.
     if (const Node* found = sh.store.set.find(k.hash, match)) return found;
@@ -135,19 +135,30 @@ struct SmallEntry {
   T a0 = nullptr, a1 = nullptr;
   T node = nullptr;
 };
-constexpr size_t kSmallCache = 1 << 12;
+// It starts at kSmallStart entries and is replaced by one of kSmallCache
+// (empty) after 2 x kSmallStart misses: a short run (start-up) touches 5
+// pages of it instead of 40.
+constexpr size_t kSmallStart = 1 << 9, kSmallCache = 1 << 12;
 thread_local std::unique_ptr<SmallEntry[]> small_cache;
+thread_local size_t small_size = 0, small_misses = 0;
 SmallEntry& small_slot(Sym f, T a0, T a1) {
-  if (!small_cache) small_cache = std::make_unique<SmallEntry[]>(kSmallCache);
+  if (!small_cache) small_cache = std::make_unique<SmallEntry[]>(small_size = kSmallStart);
   uint64_t h = (reinterpret_cast<uintptr_t>(a0) >> 4) * 0x9e3779b97f4a7c15ull ^
                (reinterpret_cast<uintptr_t>(a1) >> 4) * 0xc2b2ae3d27d4eb4full ^ (uint64_t{f} << 32);
-  return small_cache[(h ^ (h >> 29)) & (kSmallCache - 1)];
+  return small_cache[(h ^ (h >> 29)) & (small_size - 1)];
+}
+// Counts a miss; true when the cache was just enlarged (entries taken from
+// small_slot before are gone).
+bool small_miss() {
+  if (small_size == kSmallCache || ++small_misses < 2 * kSmallStart) return false;
+  small_cache = std::make_unique<SmallEntry[]>(small_size = kSmallCache);
+  return true;
 }
 
 }  // namespace
 
 void detail::clear_small_cache() {
-  if (small_cache) std::fill(small_cache.get(), small_cache.get() + kSmallCache, SmallEntry{});
+  if (small_cache) std::fill(small_cache.get(), small_cache.get() + small_size, SmallEntry{});
 }
 
 const Names& names() {
@@ -286,6 +297,7 @@ T compound(Sym f, std::span<const T> args) {
     SmallEntry& e = small_slot(f, args[0], a1);
     if (e.node && e.name == f && e.arity == args.size() && e.a0 == args[0] && e.a1 == a1) return e.node;
     T n = intern(Kind::Compound, f, nullptr, args);
+    if (small_miss()) return n;
     e = SmallEntry{f, static_cast<uint32_t>(args.size()), args[0], a1, n};
     return n;
   }

@@ -3,6 +3,7 @@
 
 #include <atomic>
 #include <mutex>
+#include <new>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
@@ -11,12 +12,15 @@ namespace pg::ast {
 namespace {
 
 // Names are appended under a lock and read without one: they live in
-// fixed chunks that never move.
+// fixed chunks that never move. The chunk pointers are a zero-initialised
+// static (.bss: no page is touched until used) and a chunk's strings are
+// constructed one by one as names arrive (start-up touches a page of names,
+// not a whole chunk).
 constexpr size_t kChunk = 4096, kMaxChunks = 4096;
+constinit std::atomic<std::string*> sym_chunks[kMaxChunks] = {};
 struct SymTable {
   std::mutex m;
   std::unordered_map<std::string, Sym> ids;
-  std::atomic<std::string*> chunks[kMaxChunks] = {};
   size_t count = 0;
 };
 SymTable& symtab() {
@@ -33,15 +37,17 @@ Sym sym(std::string_view name) {
   if (it != t.ids.end()) return it->second;
   size_t id = t.count;
   if (id / kChunk >= kMaxChunks) throw std::length_error("too many distinct names");
-  if (id % kChunk == 0) t.chunks[id / kChunk].store(new std::string[kChunk], std::memory_order_release);
-  t.chunks[id / kChunk].load(std::memory_order_relaxed)[id % kChunk] = std::string(name);
+  if (id % kChunk == 0)  // raw storage, never freed (names live until exit)
+    sym_chunks[id / kChunk].store(static_cast<std::string*>(::operator new(kChunk * sizeof(std::string))),
+                                  std::memory_order_release);
+  new (sym_chunks[id / kChunk].load(std::memory_order_relaxed) + id % kChunk) std::string(name);
   ++t.count;
   t.ids.emplace(std::string(name), static_cast<Sym>(id));
   return static_cast<Sym>(id);
 }
 
 const std::string& sym_name(Sym s) {
-  return symtab().chunks[s / kChunk].load(std::memory_order_acquire)[s % kChunk];
+  return sym_chunks[s / kChunk].load(std::memory_order_acquire)[s % kChunk];
 }
 
 }  // namespace pg::ast

@@ -35,7 +35,9 @@ struct ArgArena {
   size_t used = 0, cap = 0;
   T* alloc(size_t n) {
     if (used + n > cap) {
-      cap = std::max<size_t>(n, 4096);
+      // Blocks double from 64 slots to 4096: a shard that holds a few terms
+      // (most of them, at start-up) touches a fraction of a page, not 32 KiB.
+      cap = std::max<size_t>(n, blocks.empty() ? 64 : std::min<size_t>(cap * 2, 4096));
       blocks.push_back(std::unique_ptr<T[]>(new T[cap]));  // no zeroing: every slot is written
       used = 0;
     }
@@ -69,8 +71,11 @@ struct Store {
   }
 };
 
-// The shared intern table, split into shards by the top bits of the hash.
-constexpr size_t kShards = 64;
+// The shared intern table, split into shards by the top bits of the hash
+// (8, not 64: each shard costs start-up a few allocations and pages).
+constexpr size_t kShards = 8;
+constexpr unsigned kShardShift = 61;  // hash >> kShardShift < kShards
+static_assert((uint64_t{1} << (64 - kShardShift)) == kShards);
 struct Shard {
   Store store;
 };
