@@ -166,10 +166,16 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
   std::unordered_map<uint32_t, size_t> nidx;
   std::vector<std::pair<int, uint32_t>> noted;  // (node, note) of the time point being expanded
   uint64_t live_agenda = 0;
+  // Under --max-configs, what the live configurations count beyond one
+  // each (config_weight: the processes they run), in the agenda and in the
+  // time point being expanded.
+  const bool weigh = lim.max_configs.has_value();
+  uint64_t extra_agenda = 0, extra_nodes = 0;
+  auto extra = [&](const Config& c) -> uint64_t { return weigh ? config_weight(c.prog) - 1 : 0; };
   for (auto& s : starts) {
     auto [e, fresh] = bucket_at(s.c.s->start).emplace(s.c, weight_from<W>(s.w));
     if (!fresh) e->second += weight_from<W>(s.w), ++out.stats.merges;
-    else ++live_agenda;
+    else ++live_agenda, extra_agenda += extra(s.c);
   }
   const bool track_steps = lim.max_steps.has_value();
   std::vector<Node<W>> nodes;
@@ -205,6 +211,9 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
       Bucket bucket = std::move(first->second);
       agenda.erase(first);
       live_agenda -= bucket.size();
+      if (weigh)
+        for (auto& [c, w] : bucket) extra_agenda -= extra(c);
+      extra_nodes = 0;
       nodes.clear();
       ends.clear();
       index.clear();
@@ -223,6 +232,7 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
         if (fresh) {
           nodes.push_back(Node<W>{});
           ++out.stats.configurations;
+          extra_nodes += extra(c);
         } else {
           ++out.stats.merges;
         }
@@ -282,7 +292,7 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
               nd.end = static_cast<int>(ends.size());
               ends.push_back(End{res.at, res.time});
             }
-            if (lim.max_configs && nodes.size() + live_agenda > *lim.max_configs)
+            if (lim.max_configs && nodes.size() + live_agenda + extra_nodes + extra_agenda > *lim.max_configs)
               throw RuntimeError{{}, "more than " + std::to_string(*lim.max_configs) +
                                          " configurations are live (--max-configs); projection stopped"};
           } else {
@@ -336,6 +346,7 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
               ++out.stats.merges;
             } else {
               ++live_agenda;
+              extra_agenda += extra(en.at);
             }
             break;
           }

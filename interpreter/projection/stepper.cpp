@@ -1,11 +1,44 @@
 #include "projection/stepper.hpp"
 
+#include <vector>
+
 #include "ast/printer.hpp"
 
 namespace pg::projection {
 
 using semantics::RuntimeError;
 using semantics::TurnKind;
+
+uint64_t config_weight(T prog) {
+  // The programs running concurrently: the leaves of the withPol / conc /
+  // $closedLoop tree, looking into the running head of a sequence.
+  uint64_t threads = 0;
+  T stack[64];
+  size_t n = 0;
+  std::vector<T> more;
+  auto push = [&](T p) {
+    if (n < 64) stack[n++] = p;
+    else more.push_back(p);
+  };
+  push(prog);
+  while (n || !more.empty()) {
+    T p;
+    if (!more.empty()) {
+      p = more.back();
+      more.pop_back();
+    } else {
+      p = stack[--n];
+    }
+    while (p->op == ast::Op::Cons) p = p->arg(0);
+    if (p->arity == 2 && (p->op == ast::Op::WithPol || p->op == ast::Op::Conc || p->name == ast::names().closed_loop)) {
+      push(p->arg(0));
+      push(p->arg(1));
+    } else {
+      ++threads;
+    }
+  }
+  return threads > 2 ? threads - 1 : 1;
+}
 
 Resolution PlainStepper::resolve(const Config& c) {
   Resolution r;

@@ -27,6 +27,14 @@ struct Config {
   }
 };
 
+// What a configuration counts towards --max-configs: 1, plus 1 for each
+// program it runs concurrently beyond two (the plan beside the kernel, or
+// the two branches of a conc, count once; each process model forked beside
+// them adds one). A step costs time in proportion to the programs running,
+// so a plan that forks processes without waiting is bounded by the limit in
+// time too, not only in the number of configurations (docs/cli.md).
+uint64_t config_weight(T prog);
+
 struct ConfigHash {
   size_t operator()(const Config& c) const {
     size_t h = reinterpret_cast<size_t>(c.prog) * 0x9e3779b97f4a7c15ull;

@@ -12,6 +12,14 @@
 #  - --max-memory that is not a size: usage error (exit 2)
 #  - a 10^5-deep recursion without an action: the no-progress error is
 #    located at the procedure (line 1)
+#  - a closed-loop (belief-based) plan whose loop forks a process on every
+#    round and never waits, under --max-configs 10000 --horizon 20
+#    --max-steps 10000: the --max-configs error, in well under 30 s (it took
+#    75-90 s: each configuration runs one more process than the one before,
+#    and the limit counted configurations only; now each counts with the
+#    processes it runs, docs/cli.md). The counted bound (fewer than 1000
+#    configurations expanded) is in the unit test "projection: --max-configs
+#    bounds a closed loop that forks without waiting".
 #
 #   bash tests/scripts/limits.sh build/pgolog
 set -u
@@ -60,5 +68,18 @@ deep = write("deep.pg", "proc(p(N), if(N > 0, p(N - 1))).\nproc(main, p(100000))
 rc, out, err, secs = run(["project", deep])
 ok(rc == 1 and err.startswith(f"{deep}:1:1: error: no progress: 'p(90000)' recurses more than 20000 levels"),
    "10^5-deep recursion: located at the procedure", err)
+
+forks = write("forkloop.pg", """domain(door, [left, right]).
+fluent(tiger, door).
+initially(tiger, [0.5 : left, 0.5 : right]).
+proc(listenProc, [waitTime(1), if(tiger = left, prob(0.85, reply(hear, left), reply(hear, right)),
+                                                prob(0.85, reply(hear, right), reply(hear, left)))]).
+process(listen, listenProc).
+proc(main, while(bel(tiger = left) < 0.999999, send(fork, listen))).
+""")
+rc, out, err, secs = run(["project", forks, "--max-configs", "10000", "--horizon", "20", "--max-steps", "10000"], timeout=120)
+ok(rc == 1 and err == "pgolog: error: more than 10000 configurations are live (--max-configs); projection stopped\n",
+   "closed loop forking without waiting: the --max-configs error", (rc, err[:300]))
+ok(secs < 30, f"closed loop forking without waiting: stopped in {secs:.1f} s (< 30)")
 finish()
 PY

@@ -9,6 +9,7 @@
 #include "../support/test_helpers.hpp"
 #include "projection/closed_loop.hpp"
 #include "projection/exact.hpp"
+#include "projection/initial.hpp"
 #include "projection/report.hpp"
 #include "projection/sampling.hpp"
 #include "projection/stepper.hpp"
@@ -242,6 +243,53 @@ TEST_CASE("projection: max_configs gives an error outcome, not a crash", "[proje
   CHECK(o.error_message.find("max-configs") != std::string::npos);
   auto n = projection::project_naive<double>(st, starts_for(w, term("walk(10)")), lim);
   CHECK(n.error);
+}
+
+TEST_CASE("projection: config_weight counts the programs running beyond two", "[projection][limits]") {
+  // By hand: one program 1; a withPol or conc of two (the plan beside the
+  // kernel) 1; three leaves 2; four leaves, as the running head of a
+  // sequence, 3; a chain of 10 withPols has 11 leaves: 10.
+  CHECK(projection::config_weight(term("a")) == 1);
+  CHECK(projection::config_weight(term("withPol(p, q)")) == 1);
+  CHECK(projection::config_weight(term("conc(conc(a, b), c)")) == 2);
+  CHECK(projection::config_weight(term("[conc(a, conc(b, withPol(c, d))), e]")) == 3);
+  std::string chain = "z";
+  for (int i = 0; i < 10; ++i) chain = "withPol(p" + std::to_string(i) + ", " + chain + ")";
+  CHECK(projection::config_weight(term(chain)) == 10);
+}
+
+TEST_CASE("projection: --max-configs bounds a closed loop that forks without waiting", "[projection][limits]") {
+  // Issue 14: a belief-based loop that forks a process on every round and
+  // never waits. At t = 0 each configuration runs one more process model
+  // than its parent's parent (a round is the controller's send and the
+  // kernel's reply(fork, nil), and the kernel's test), so a step costs time
+  // in proportion to its depth; counting configurations alone, the limit
+  // 10000 let 10000 of them be expanded (75-90 s). Counted with their
+  // processes, the i-th configuration of a chain weighs at least i/3, and
+  // the sum passes 10000 before i = 250 in each of the two chains (one per
+  // initial situation): fewer than 1000 configurations are expanded.
+  World w(R"pg(
+domain(door, [left, right]).
+fluent(tiger, door).
+initially(tiger, [0.5 : left, 0.5 : right]).
+proc(listenProc, [waitTime(1), if(tiger = left, prob(0.85, reply(hear, left), reply(hear, right)),
+                                                prob(0.85, reply(hear, right), reply(hear, left)))]).
+process(listen, listenProc).
+proc(main, while(bel(tiger = left) < 0.999999, send(fork, listen))).
+)pg");
+  REQUIRE(w.ok());
+  Limits lim;
+  lim.max_configs = 10000;
+  lim.horizon = Num(20);
+  lim.max_steps = 10000;
+  belief::Updater<double> u(w.eng());
+  projection::ClosedStepper<double> st(w.eng(), u, projection::solve_options(lim));
+  auto init = projection::initial_situations(w.eng());
+  REQUIRE(init.size() == 2);
+  auto o = projection::project_exact<double>(st, projection::closed_loop_starts(u, init, term("main")), lim);
+  REQUIRE(o.error);
+  CHECK(o.error_message == "more than 10000 configurations are live (--max-configs); projection stopped");
+  CHECK(o.stats.configurations < 1000);
 }
 
 TEST_CASE("projection: a loop without progress in time is an error outcome", "[projection]") {
