@@ -4,6 +4,10 @@
 #  - proc(p(N), if(N > 0, [a, p(N-1), b])) with N = 3000: final with
 #    probability 1 (the plan is deterministic: N a's then N b's), in well
 #    under 20 s (it was cubic: N = 2000 took over a minute)
+#  - the same recursion at N = 5000 and N = 40000 (80000 steps, under the
+#    100000-step bound at one time point): linear time is a ratio of 8,
+#    quadratic 64, cubic 512; the projection's own seconds (--stats, best of
+#    two runs each) must grow by less than 24
 #  - 40 independent priors (2^40 initial situations) with --max-configs
 #    10000: 2^13 = 8192 <= 10000 < 2^14 = 16384, so the error is at the 14th
 #    prior's clause (line 2 * 14 + 1 = 29, after the main on line 1), at once
@@ -12,6 +16,12 @@
 #  - --max-memory that is not a size: usage error (exit 2)
 #  - a 10^5-deep recursion without an action: the no-progress error is
 #    located at the procedure (line 1)
+#  - --max-steps alone on a state that grows at one time point
+#    (while(true, inc) at t = 0): with --max-steps 1000000 the run is cut
+#    (cut 1) holding 1000001 configurations, in well under 1 GiB (memory
+#    linear in N: about 400 bytes a step); with --max-steps 100000000 and
+#    --max-memory 200M the clear out-of-memory error, exit 1 (before the
+#    memory ceiling it grew to 7.7 GB in 116 s)
 #  - a closed-loop (belief-based) plan whose loop forks a process on every
 #    round and never waits, under --max-configs 10000 --horizon 20
 #    --max-steps 10000: the --max-configs error, in well under 30 s (it took
@@ -51,6 +61,23 @@ rc, out, err, secs = run(["project", rec, "--format", "json"], timeout=60)
 ok(rc == 0 and json.loads(out)["final"] == 1, f"[a, p(N-1), b], N = 3000: final 1 in {secs:.1f} s", (rc, err[:300]))
 ok(secs < 20, f"[a, p(N-1), b], N = 3000: {secs:.1f} s (< 20)")
 
+def rec_seconds(n):
+    path = write(f"rec{n}.pg", f"action(a).\naction(b).\nproc(p(N), if(N > 0, [a, p(N - 1), b])).\nproc(main, p({n})).\n")
+    best = None
+    for _ in range(2):
+        rc, out, err, secs = run(["project", path, "--stats", "--format", "json"], timeout=120)
+        if rc != 0:
+            return None, err
+        j = json.loads(out)
+        if j["final"] != 1 or j["stats"]["transitions"] != 2 * n:
+            return None, out
+        best = j["stats"]["seconds"] if best is None else min(best, j["stats"]["seconds"])
+    return best, ""
+s1, e1 = rec_seconds(5000)
+s2, e2 = rec_seconds(40000)
+ok(s1 is not None and s2 is not None and s2 < 24 * max(s1, 0.01),
+   f"[a, p(N-1), b]: N = 5000 {s1} s, N = 40000 {s2} s (ratio < 24; linear 8)", (e1, e2))
+
 priors = write("priors40.pg", "proc(main, []).\n" + "".join(
     f"fluent(f{i}).\ninitially(f{i}, [0.5 : true, 0.5 : false]).\n" for i in range(40)))
 rc, out, err, secs = run(["project", priors, "--max-configs", "10000"], timeout=60)
@@ -68,6 +95,16 @@ deep = write("deep.pg", "proc(p(N), if(N > 0, p(N - 1))).\nproc(main, p(100000))
 rc, out, err, secs = run(["project", deep])
 ok(rc == 1 and err.startswith(f"{deep}:1:1: error: no progress: 'p(90000)' recurses more than 20000 levels"),
    "10^5-deep recursion: located at the procedure", err)
+
+grow = write("grow.pg", "fluent(n, number).\ninitially(n, 0).\naction(inc, [n := n + 1]).\nproc(main, while(true, inc)).\n")
+rc, out, err, secs = run(["project", grow, "--max-steps", "1000000", "--stats", "--format", "json"], timeout=120)
+j = json.loads(out) if rc == 0 else {}
+ok(rc == 0 and j["cut"] == 1 and j["stats"]["peak_configurations"] == 1000001,
+   f"--max-steps 1000000 on a growing state: cut 1, 1000001 configurations in {secs:.1f} s", (rc, err[:300]))
+ok(rc == 0 and j["stats"]["peak_memory_kb"] < 1024 * 1024, f"--max-steps 1000000: peak {j.get('stats', {}).get('peak_memory_kb')} KB (< 1 GiB)")
+rc, out, err, secs = run(["project", grow, "--max-steps", "100000000", "--max-memory", "200M"], timeout=110)
+ok(rc == 1 and "pgolog: error: out of memory (the memory ceiling is 200 MiB" in err,
+   f"--max-steps 100000000 --max-memory 200M: the clear error in {secs:.1f} s", (rc, err[:300]))
 
 forks = write("forkloop.pg", """domain(door, [left, right]).
 fluent(tiger, door).
