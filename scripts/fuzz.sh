@@ -4,7 +4,8 @@
 #   scripts/fuzz.sh [SECONDS-PER-TARGET] [TARGET...]
 # Targets: fuzz_check fuzz_project fuzz_env_line fuzz_repl_input (default all).
 # PGOLOG_FUZZ_RUNS=N: a campaign, each target until N executions (or
-# SECONDS); PGOLOG_FUZZ_LOGS=DIR puts the logs there (default build-fuzz/).
+# SECONDS); PGOLOG_FUZZ_LOGS=DIR puts the logs there (default build-fuzz/);
+# PGOLOG_FUZZ_NO_BUILD=1 skips the build.
 # The corpus grows in build-fuzz/corpus/TARGET across runs (seeded from
 # programs/, tests/ and stdlib/); crashing inputs are written to
 # build-fuzz/crashes/ and the script exits 1. See docs/fuzzing.md.
@@ -15,9 +16,14 @@ shift || true
 targets=("$@")
 [ ${#targets[@]} -eq 0 ] && targets=(fuzz_check fuzz_project fuzz_env_line fuzz_repl_input)
 dir=build-fuzz
-cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_COMPILER=clang++ "-DCMAKE_CXX_FLAGS=-O1" \
-      -DPGOLOG_FUZZ=ON > /dev/null
-cmake --build "$dir" -j 2 --target "${targets[@]}"
+# PGOLOG_FUZZ_NO_BUILD=1 runs the targets as they are built (a campaign
+# resumed while the sources change under it; docs/fuzzing.md names the
+# commit each campaign's binaries were built from).
+if [ -z "${PGOLOG_FUZZ_NO_BUILD:-}" ]; then
+  cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_COMPILER=clang++ "-DCMAKE_CXX_FLAGS=-O1" \
+        -DPGOLOG_FUZZ=ON > /dev/null
+  cmake --build "$dir" -j 2 --target "${targets[@]}"
+fi
 
 seed() {  # seed DIR: the .pg sources of the repository
   mkdir -p "$1"
