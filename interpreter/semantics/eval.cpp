@@ -94,18 +94,25 @@ bool Engine::eval_tnum(T t, State s, const TNum* start, TNum& out) {
       out = t_neg(a);
       return true;
     }
-    default: {
-      if (t->kind != Kind::Atom && t->kind != Kind::Compound) return false;
-      T v = value_at(t, s, start);
-      if (is_now(v)) {
-        out = TNum{Num(1), v->arg(0)->num};
-        return true;
-      }
-      if (!v->is_num()) return false;
-      out = TNum{Num(0), v->num};
-      return true;
-    }
+    case Op::User: case Op::Nil: case Op::Cons: case Op::Test: case Op::If: case Op::While:
+    case Op::Prob: case Op::WithPol: case Op::Conc: case Op::Let: case Op::Foreach: case Op::Print:
+    case Op::Solve: case Op::Solving: case Op::Ndet: case Op::PickBest: case Op::True:
+    case Op::False: case Op::And: case Op::Or: case Op::Neg: case Op::Implies: case Op::Equiv:
+    case Op::Eq: case Op::Neq: case Op::Lt: case Op::Le: case Op::Gt: case Op::Ge: case Op::Some:
+    case Op::All: case Op::Bel: case Op::BTest: case Op::Colon: case Op::Assign: case Op::Reg:
+    case Op::Send: case Op::Reply: case Op::TUpdate: case Op::TossHead: case Op::TossTail:
+    case Op::SetF: case Op::ClipF: case Op::AssignF:
+      break;
   }
+  if (t->kind != Kind::Atom && t->kind != Kind::Compound) return false;
+  T v = value_at(t, s, start);
+  if (is_now(v)) {
+    out = TNum{Num(1), v->arg(0)->num};
+    return true;
+  }
+  if (!v->is_num()) return false;
+  out = TNum{Num(0), v->num};
+  return true;
 }
 
 T Engine::value_at(T t, State s, const TNum* start) {
@@ -165,7 +172,13 @@ T Engine::value_at(T t, State s, const TNum* start) {
       for (auto& e : el) e = value_abs(e, s, start);
       return ast::list(el);
     }
-    default:
+    case Op::User: case Op::Test: case Op::If: case Op::While: case Op::Prob: case Op::WithPol:
+    case Op::Conc: case Op::Let: case Op::Foreach: case Op::Print: case Op::Solve:
+    case Op::Solving: case Op::Ndet: case Op::PickBest: case Op::And: case Op::Or: case Op::Neg:
+    case Op::Implies: case Op::Equiv: case Op::Eq: case Op::Neq: case Op::Lt: case Op::Le:
+    case Op::Gt: case Op::Ge: case Op::Some: case Op::All: case Op::BTest: case Op::Colon:
+    case Op::Assign: case Op::Send: case Op::Reply: case Op::TUpdate: case Op::TossHead:
+    case Op::TossTail: case Op::SetF: case Op::ClipF: case Op::AssignF:
       if (ast::is_formula_op(t->op)) return bool_atom(holds_at(t, s, start));
       break;
   }
@@ -181,7 +194,7 @@ bool Engine::holds_at(T f, State s, const TNum* start) {
     case Kind::Number:
     case Kind::String:
       fail(f, "'" + show(f) + "' is not a formula");
-    default:
+    case Kind::Atom: case Kind::Compound:
       break;
   }
   switch (f->op) {
@@ -281,7 +294,12 @@ bool Engine::holds_at(T f, State s, const TNum* start) {
       if (!v->is_num()) fail(f, "btest(F, P) needs a number P, got '" + show(v) + "'");
       return support::compare_values(p, v->num) == 0;
     }
-    default:
+    case Op::User: case Op::Nil: case Op::Cons: case Op::Test: case Op::If: case Op::While:
+    case Op::Prob: case Op::WithPol: case Op::Conc: case Op::Let: case Op::Foreach: case Op::Print:
+    case Op::Solve: case Op::Solving: case Op::Ndet: case Op::PickBest: case Op::Bel: case Op::Add:
+    case Op::Sub: case Op::Mul: case Op::Div: case Op::Minus: case Op::Colon: case Op::Assign:
+    case Op::Start: case Op::Reg: case Op::Send: case Op::Reply: case Op::TUpdate:
+    case Op::TossHead: case Op::TossTail: case Op::SetF: case Op::ClipF: case Op::AssignF:
       break;
   }
   T v = value_at(f, s, start);

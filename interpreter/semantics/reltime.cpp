@@ -179,13 +179,10 @@ T rebuild(T t, Leaf&& leaf, bool fold, std::unordered_map<T, T>& memo) {
     r = nullptr;
     if (fold && t->arity == 2 && out[0]->is_num() && out[1]->is_num()) {
       const Num &a = out[0]->num, &c = out[1]->num;
-      switch (t->op) {
-        case Op::Add: r = ast::number(a + c); break;
-        case Op::Sub: r = ast::number(a - c); break;
-        case Op::Mul: r = ast::number(a * c); break;
-        case Op::Div: if (!c.is_zero()) r = ast::number(a / c); break;
-        default: break;
-      }
+      if (t->op == Op::Add) r = ast::number(a + c);
+      else if (t->op == Op::Sub) r = ast::number(a - c);
+      else if (t->op == Op::Mul) r = ast::number(a * c);
+      else if (t->op == Op::Div && !c.is_zero()) r = ast::number(a / c);
     }
     if (!r && fold && t->arity == 1 && t->op == Op::Minus && out[0]->is_num()) r = ast::number(-out[0]->num);
     if (!r) r = ast::compound_at(t->name, std::span<const T>(out, t->arity), t->occ);
