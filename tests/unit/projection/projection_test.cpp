@@ -284,7 +284,9 @@ proc(main, while(bel(tiger = left) < 0.999999, send(fork, listen))).
   lim.max_steps = 10000;
   belief::Updater<double> u(w.eng());
   projection::ClosedStepper<double> st(w.eng(), u, projection::solve_options(lim));
-  auto init = projection::initial_situations(w.eng());
+  auto init_r = projection::initial_situations(w.eng());
+  REQUIRE_FALSE(init_r.error);
+  auto& init = init_r.situations;
   REQUIRE(init.size() == 2);
   auto o = projection::project_exact<double>(st, projection::closed_loop_starts(u, init, term("main")), lim);
   REQUIRE(o.error);
