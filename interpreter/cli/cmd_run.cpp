@@ -114,7 +114,7 @@ int cmd_run(const std::vector<std::string>& args) {
       ("watch", po::value<std::vector<std::string>>(), "print bel(FORMULA) after every event; repeatable")
       ("particles", po::value<size_t>(), "keep the belief state as at most N weighted particles (resampled) instead of exactly")
       ("exact", "exact rational arithmetic of unbounded size: belief weights and numbers (fractions in the trace, bel_exact in JSON)")
-      ("max-configs", po::value<uint64_t>(), "solve: stop with an error after N decision nodes (default 1000000), or once N configurations are live in a value's projection")
+      ("max-configs", po::value<uint64_t>(), "stop the run once more than N configurations are live at one time point; solve: stop with an error after N decision nodes (default 1000000), or once N configurations are live in a value's projection")
       ("format", po::value<std::string>()->default_value("text"), "output format: text (a human trace) or json (JSON Lines)")
       ("file", po::value<std::string>(), "input file");
   po::positional_options_description pos;

@@ -150,6 +150,7 @@ RunResult<W> run_sim(semantics::Engine& e, belief::Updater<W>& u, belief::Belief
   auto wall0 = std::chrono::steady_clock::now();
   Num t0 = truth_state->start;
   projection::RunWalker run(st, std::nullopt, opt.max_steps);
+  run.limit_configs(opt.max_configs, "run stopped");
   auto finish = [&](const char* status, const Config& at) {
     res.status = status;
     res.truth = at.s;
@@ -287,6 +288,7 @@ RunResult<W> run_env(semantics::Engine& e, belief::Updater<W>& u, belief::Belief
   belief::Belief<W> b = b0;
   T p = projection::closed_program(ast::names().t_nil, prog);
   projection::RunWalker run(st, std::nullopt, opt.max_steps);
+  run.limit_configs(opt.max_configs, "run stopped");
   auto finish = [&](const char* status) {
     res.status = status;
     res.steps = run.steps();

@@ -3,9 +3,12 @@
 // environment). It resolves the configuration (semantics::walk, through the
 // stepper), applies the one no-progress rule to the run's configurations at
 // one time point (semantics::InstantGuard), cuts at --max-steps and at the
-// horizon, and draws the branch of a STEP.
+// horizon, draws the branch of a STEP, and stops a run whose configurations
+// at one time point outgrow --max-configs (each weighed by the programs it
+// runs concurrently, config_weight: docs/spec-notes.md S23 and S25).
 #pragma once
 #include <optional>
+#include <string>
 
 #include "projection/stepper.hpp"
 
@@ -48,6 +51,7 @@ class RunWalker {
           return m;
         }
         guard_.new_instant();
+        instant_weight_ = 0;
         m.kind = Kind::Jump;
         return m;
       case Resolution::Step:
@@ -66,10 +70,29 @@ class RunWalker {
       m.kind = Kind::Error;
       return m;
     }
+    if (max_configs_ && instant_weight_ == 0) instant_weight_ = config_weight(c.prog);  // the instant's first
+    if (max_configs_ && (instant_weight_ += config_weight(to.prog)) > *max_configs_) {
+      r.error = semantics::RuntimeError{{}, "more than " + std::to_string(*max_configs_) +
+                                                " configurations are live (--max-configs); " + what_};
+      m.kind = Kind::Error;
+      return m;
+    }
     m.kind = Kind::Step;
     return m;
   }
-  void time_moved() { guard_.new_instant(); }
+  // --max-configs: the configurations the run has passed through at its
+  // current time point are live (the no-progress guard holds them, as exact
+  // projection holds a time point's nodes), each weighed by config_weight;
+  // past n, the step is an Error resolution whose message ends in `what`
+  // ("projection stopped", "run stopped").
+  void limit_configs(std::optional<uint64_t> n, std::string what) {
+    max_configs_ = n;
+    what_ = std::move(what);
+  }
+  void time_moved() {
+    guard_.new_instant();
+    instant_weight_ = 0;
+  }
   uint64_t steps() const { return steps_; }
 
  private:
@@ -78,6 +101,9 @@ class RunWalker {
   std::optional<uint64_t> max_steps_;
   semantics::InstantGuard guard_;
   uint64_t steps_ = 0;
+  std::optional<uint64_t> max_configs_;
+  uint64_t instant_weight_ = 0;  // --max-configs: the weight of this time point's configurations
+  std::string what_;
 };
 
 }  // namespace pg::projection

@@ -26,6 +26,7 @@ std::vector<Trace> sampled_runs(Stepper& st, const std::vector<Start>& starts, c
     Rational q = weight_from<Rational>(starts[si].w) / qtotal;
     Config c = starts[si].c;
     RunWalker run(st, lim.horizon, lim.max_steps);
+    run.limit_configs(lim.max_configs, "projection stopped");
     for (bool going = true; going;) {
       RunWalker::Move m = run.next(c, [&] { return uniform01(g); });
       const Resolution& res = m.res;

@@ -129,6 +129,7 @@ void worker(const domain::Domain& d, const std::vector<std::pair<Num, State>>& i
         c = starts[k].c;
       }
       RunWalker run(*st, std::nullopt, lim.max_steps);
+      run.limit_configs(lim.max_configs, "projection stopped");
       for (bool going = true; going;) {
         collect_if_due(&c);
         RunWalker::Move m = run.next(c, [&] { return uniform(g); });

@@ -1,6 +1,7 @@
 // libFuzzer target: a program that checks cleanly is projected exactly
 // under tight limits (horizon 50, 200 steps, 2000 configurations), from its
-// initial situations (at most 2000), as pgolog project does.
+// initial situations (at most 2000), as pgolog project does: merged, in
+// relative time, through the resolution cache (docs/architecture.md).
 #include "check/checker.hpp"
 #include "fuzz_common.hpp"
 #include "projection/exact.hpp"
@@ -30,7 +31,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       auto& init = is.situations;
       ast::T mainp = ast::atom("main");
       ast::T prog = d.has_processes() ? ast::compound("withPol", {ast::atom(ast::names().kernel), mainp}) : mainp;
-      projection::PlainStepper st(e);
+      projection::PlainStepper st(e, /*relative=*/true);
       std::vector<projection::Start> starts;
       for (auto& [w, s] : init) starts.push_back({w, projection::Config{prog, s, nullptr, 0}});
       auto o = projection::project_exact<double>(st, starts, lim);

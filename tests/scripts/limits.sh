@@ -30,6 +30,17 @@
 #    processes it runs, docs/cli.md). The counted bound (fewer than 1000
 #    configurations expanded) is in the unit test "projection: --max-configs
 #    bounds a closed loop that forks without waiting".
+#  - the same plan sampled (--samples), as sampled traces (--traces with
+#    --samples) and run (`pgolog run`, the simulated world): the same
+#    --max-configs error ("run stopped" for run), in well under 30 s (before
+#    session 6 they had no --max-configs: 85 s to --max-steps 10000, and
+#    without --max-steps over a minute); a run's live configurations are
+#    those it passed through at its current time point (spec-notes S25)
+#  - while(true, a) with a := n + 1 (a new state at every step, one time
+#    point): after k steps k + 1 configurations are live (the start and one
+#    per step), so --max-configs 5 allows 4 steps (--max-steps 4: cut 1) and
+#    refuses the 5th (--max-steps 5: the error), the same in exact
+#    projection, sampling, --traces and sampled --traces
 #
 #   bash tests/scripts/limits.sh build/pgolog
 set -u
@@ -118,5 +129,25 @@ rc, out, err, secs = run(["project", forks, "--max-configs", "10000", "--horizon
 ok(rc == 1 and err == "pgolog: error: more than 10000 configurations are live (--max-configs); projection stopped\n",
    "closed loop forking without waiting: the --max-configs error", (rc, err[:300]))
 ok(secs < 30, f"closed loop forking without waiting: stopped in {secs:.1f} s (< 30)")
+msg = "more than 10000 configurations are live (--max-configs); projection stopped"
+for mode in (["--samples", "20", "--seed", "1"], ["--traces", "2", "--samples", "5", "--seed", "1"]):
+    rc, out, err, secs = run(["project", forks, "--max-configs", "10000", "--horizon", "20", *mode], timeout=120)
+    ok(rc == 1 and msg in err and secs < 30,
+       f"closed loop forking without waiting, {' '.join(mode)}: the --max-configs error in {secs:.1f} s (< 30)", (rc, err[:300]))
+rc, out, err, secs = run(["run", forks, "--max-configs", "10000", "--seed", "1", "--format", "json"], timeout=120)
+end = json.loads(out.splitlines()[-1]) if out else {}
+ok(end.get("event") == "end" and end.get("status") == "error" and secs < 30 and
+   end.get("message") == "more than 10000 configurations are live (--max-configs); run stopped",
+   f"run of the forking plan: status error (--max-configs) in {secs:.1f} s (< 30)", (rc, out[-300:], err[:300]))
+
+count = write("count.pg", "fluent(n, number).\ninitially(n, 0).\naction(a, [n := n + 1]).\nproc(main, while(true, a)).\n")
+for mode in ([], ["--samples", "3", "--seed", "1"], ["--traces", "1"], ["--traces", "1", "--samples", "1", "--seed", "1"]):
+    name = " ".join(mode) or "exact"
+    rc, out, err, secs = run(["project", count, "--max-configs", "5", "--max-steps", "4", "--format", "json", *mode])
+    j = json.loads(out) if rc == 0 else {}
+    ok(rc == 0 and j.get("cut") == 1, f"{name}: --max-configs 5 allows 4 steps at one time point (cut 1)", (rc, err[:300]))
+    rc, out, err, secs = run(["project", count, "--max-configs", "5", "--max-steps", "5", *mode])
+    ok(rc == 1 and err.endswith("pgolog: error: " + msg.replace("10000", "5") + "\n"),
+       f"{name}: --max-configs 5 refuses the 5th step (6 configurations live)", (rc, err[-300:]))
 finish()
 PY
