@@ -6,7 +6,9 @@
 # PGOLOG_FUZZ_RUNS=N: a campaign, each target until N executions (or
 # SECONDS); PGOLOG_FUZZ_LOGS=DIR puts the logs there (default build-fuzz/);
 # PGOLOG_FUZZ_NO_BUILD=1 skips the build; PGOLOG_FUZZ_MAX_LEN=N sets
-# libFuzzer's -max_len (default 4096 bytes; docs/fuzzing.md).
+# libFuzzer's -max_len (default 4096 bytes); PGOLOG_FUZZ_TIMEOUT=S its
+# per-input -timeout (default 20 s of wall time: a niced campaign on a busy
+# machine wants more, docs/fuzzing.md).
 # The corpus grows in build-fuzz/corpus/TARGET across runs (seeded from
 # programs/, tests/ and stdlib/); crashing inputs are written to
 # build-fuzz/crashes/ and the script exits 1. See docs/fuzzing.md.
@@ -81,7 +83,7 @@ for t in "${targets[@]}"; do
     echo "=== process $procs: ${runsarg[*]:-} -max_total_time=$left" >> "$log"
     set +e
     ASAN_OPTIONS=detect_leaks=0:allocator_may_return_null=1 UBSAN_OPTIONS=print_stacktrace=1 \
-      "$dir/tests/fuzz/$t" -max_total_time="$left" -max_len="${PGOLOG_FUZZ_MAX_LEN:-4096}" -timeout=20 -rss_limit_mb=3072 -print_final_stats=1 \
+      "$dir/tests/fuzz/$t" -max_total_time="$left" -max_len="${PGOLOG_FUZZ_MAX_LEN:-4096}" -timeout="${PGOLOG_FUZZ_TIMEOUT:-20}" -rss_limit_mb=3072 -print_final_stats=1 \
       -artifact_prefix="$dir/crashes/$t-" "${seedarg[@]}" "${runsarg[@]}" "${dict[@]}" "$corpus" "$seeds" >> "$log" 2>&1
     rc=$?
     set -e

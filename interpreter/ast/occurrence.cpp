@@ -1,6 +1,8 @@
 #include "ast/occurrence.hpp"
 
+#include <map>
 #include <mutex>
+#include <tuple>
 #include <unordered_map>
 #include <vector>
 
@@ -14,6 +16,7 @@ struct Occurrence {
 struct Occurrences {
   std::mutex m;
   std::vector<Occurrence> all{1};  // id 0: no occurrence
+  std::map<std::tuple<uint32_t, uint32_t, uint32_t, uint32_t>, uint32_t> sites;  // site_occurrence
 };
 Occurrences& occurrences() {
   static Occurrences* o = new Occurrences;
@@ -43,6 +46,17 @@ uint32_t new_occurrence(support::Loc loc) {
   std::lock_guard<std::mutex> g(o.m);
   o.all.push_back(Occurrence{loc, {}});
   return static_cast<uint32_t>(o.all.size() - 1);
+}
+
+uint32_t site_occurrence(support::Loc loc) {
+  Occurrences& o = occurrences();
+  std::lock_guard<std::mutex> g(o.m);
+  auto [it, fresh] = o.sites.emplace(std::make_tuple(loc.file, loc.line, loc.col, loc.len), 0);
+  if (fresh) {
+    o.all.push_back(Occurrence{loc, {}});
+    it->second = static_cast<uint32_t>(o.all.size() - 1);
+  }
+  return it->second;
 }
 
 void note_subterm(uint32_t occ, T sub, support::Loc loc) {

@@ -20,6 +20,11 @@ bool is_statement_op(Op op);
 
 // A new occurrence read at `loc` (thread-safe).
 uint32_t new_occurrence(support::Loc loc);
+// The one occurrence of the statements built at run time at `loc` (a
+// prelude procedure's body expanded at the user's call): the same id every
+// time, so that an expansion repeated after a collection freed the first
+// one is the same term (thread-safe; one entry per source location).
+uint32_t site_occurrence(support::Loc loc);
 // Notes that `sub` was read at `loc` inside occurrence `occ`.
 void note_subterm(uint32_t occ, T sub, support::Loc loc);
 // The location of an occurrence, or of a subterm inside it (unknown when

@@ -8,6 +8,7 @@
 #include <unordered_map>
 
 #include "ast/printer.hpp"
+#include "projection/summary.hpp"
 #include "support/flat_map.hpp"
 
 namespace pg::projection {
@@ -140,6 +141,7 @@ struct Node {
 struct End {
   Config at;
   Num time;
+  Num time_c;  // Jump, with summaries: the wake time's coefficient of now (Stepper::last_reuse)
 };
 
 }  // namespace
@@ -189,6 +191,22 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
   support::FlatMap<Config, int, ConfigHash> index;
   std::vector<int> order, stack;
   Collection gc(st.collectable(), lim.collect_min);
+  // Whole-time-point summaries (projection/summary.hpp): not where a time
+  // point's count of live configurations, its cut runs or its end
+  // configurations must be seen node by node.
+  SummaryCache<W> summaries(st.summarizable() && gc.on() && !track_steps && !lim.explain && !lim.max_configs);
+  std::vector<const Summary<W>*> hit;        // per root: its summary, if it holds now
+  std::vector<int> lg, leaf_g, replay_leaves, topo, local_of, dfs;
+  std::vector<uint8_t> reached_fresh;
+  std::vector<std::pair<int, const Summary<W>*>> replayed;
+  std::vector<W> coef;
+  std::vector<uint32_t> stamp;
+  uint32_t stamp_gen = 0;
+  std::vector<semantics::Validity> racc;  // per root: where its expansion holds
+  std::vector<uint8_t> rok;
+  semantics::Validity wide;  // every time a resolution can hold at (they hold within 2|now| + 2)
+  wide.lo = Num(-(int64_t{1} << 62));
+  wide.hi = Num(int64_t{1} << 62);
   try {
     auto last_report = t0;
     uint64_t tick = 0;
@@ -202,6 +220,7 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
         for (auto& e : out.blockeds) gc.mark(e.s);
         for (auto& e : out.stuck_ends) gc.mark(e.at);
         for (auto& e : out.cut_ends) gc.mark(e.at);
+        summaries.mark();
         out.stats.collected += gc.sweep(st);
         ++out.stats.collections;
       }
@@ -249,9 +268,28 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
         nodes[static_cast<size_t>(i)].w += w;
       }
       size_t nroots = nodes.size();
+      // Roots whose summary holds now are replayed after the others are expanded.
+      hit.assign(nroots, nullptr);
+      replay_leaves.clear();
+      if (summaries.on())
+        for (size_t r = 0; r < nroots; ++r) {
+          const Config& c = index.at_index(r).first;
+          if (!c.aux) hit[r] = summaries.find(c.prog, c.s->fl, now);
+        }
       // Depth-first expansion; a back edge is a loop that makes no progress in time.
+      // With summaries: the interval over which each root's expansion is the
+      // same (every resolution in it, and those of earlier roots where it
+      // joins their expansion), and whether it is.
+      if (summaries.on()) {
+        racc.assign(nroots, wide);
+        rok.assign(nroots, 0);
+      }
+      semantics::Validity before_acc = wide;
+      bool before_ok = true;
       for (size_t r = 0; r < nroots; ++r) {
-        if (nodes[r].colour) continue;
+        if (nodes[r].colour || hit[r]) continue;
+        const size_t dfs_start = nodes.size();
+        bool joins = false, reuse_ok = summaries.on();
         stack.push_back(static_cast<int>(r));
         while (!stack.empty()) {
           int i = stack.back();
@@ -261,6 +299,8 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
             const Config key = index.at_index(static_cast<size_t>(i)).first;
             Resolution res = st.resolve(key);
             if (res.kind == Resolution::Error) throw std::move(*res.error);
+            Num time_c;
+            if (reuse_ok && !st.last_reuse(racc[r], time_c)) reuse_ok = false;
             for (uint32_t note : res.notes) noted.push_back({i, note});
             uint32_t steps = key.steps;
             bool cut = res.kind == Resolution::Step && track_steps && steps >= *lim.max_steps;
@@ -283,6 +323,8 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
                 if (cn.colour == 0) {
                   cn.depth = depth;
                   stack.push_back(j);
+                } else if (static_cast<size_t>(j) < dfs_start) {
+                  joins = true;  // expanded from an earlier root
                 }
               }
             }
@@ -293,11 +335,11 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
               for (int k = 0; k < res.n; ++k) nd.p[k] = res.ch[k].p;
             } else {
               nd.end = static_cast<int>(ends.size());
-              ends.push_back(End{res.at, res.time});
+              ends.push_back(End{res.at, res.time, std::move(time_c)});
             }
             if (cut && lim.explain) {  // where the run is when --max-steps cuts it
               nd.end = static_cast<int>(ends.size());
-              ends.push_back(End{res.at, res.time});
+              ends.push_back(End{res.at, res.time, Num()});
             }
             if (lim.max_configs && nodes.size() + live_agenda + extra_nodes + extra_agenda > *lim.max_configs)
               throw RuntimeError{{}, "more than " + std::to_string(*lim.max_configs) +
@@ -310,6 +352,181 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
             stack.pop_back();
           }
         }
+        if (summaries.on()) {
+          if (joins) {
+            racc[r].intersect(before_acc);
+            reuse_ok = reuse_ok && before_ok;
+          }
+          rok[r] = reuse_ok;
+          before_acc.intersect(racc[r]);
+          before_ok = before_ok && reuse_ok;
+        }
+      }
+      if (summaries.on()) {
+        // Replays: the summarised roots' sub-graphs go through the index as
+        // the expansion would have added them (the same configurations,
+        // transitions and merges); a node that exists already is not
+        // expanded again, as in the depth-first expansion.
+        replayed.clear();
+        leaf_g.clear();
+        // An end node of a replay: where its run goes (ls: its state now).
+        auto end_of = [&](size_t g, const typename Summary<W>::Local& L, State ls) {
+          nodes[g].end = static_cast<int>(ends.size());
+          if (L.kind == Resolution::Jump) {
+            Num t = L.time_c.is_zero() ? L.time_k : L.time_c == Num(1) ? now + L.time_k : L.time_c * now + L.time_k;
+            State ts = semantics::with_start(ls, t);
+            ends.push_back(End{Config{L.at_prog, ts, nullptr, 0}, std::move(t), Num()});
+          } else {
+            ends.push_back(End{Config{L.at_prog, ls, nullptr, 0}, now, Num()});
+          }
+          replay_leaves.push_back(static_cast<int>(g));
+        };
+        auto add_leaf = [&](const typename Summary<W>::Local& L, State ls) {
+          int g = get(Config{L.prog, ls, nullptr, 0});
+          nodes[static_cast<size_t>(g)].kind = L.kind;
+          nodes[static_cast<size_t>(g)].colour = 2;
+          end_of(static_cast<size_t>(g), L, ls);
+          return g;
+        };
+        for (size_t r = 0; r < nroots; ++r) {
+          const Summary<W>* sm = hit[r];
+          if (!sm || nodes[r].colour) continue;  // expanded from another root
+          replayed.push_back({static_cast<int>(r), sm});
+          ++out.stats.replayed;
+          const size_t nl = sm->nodes.size();
+          lg.assign(nl, -1);
+          reached_fresh.assign(nl, 0);
+          lg[0] = static_cast<int>(r);
+          reached_fresh[0] = 1;
+          nodes[r].colour = 2;
+          const State rs = index.at_index(r).first.s;
+          for (size_t li = 0; li < nl; ++li) {
+            if (!reached_fresh[li]) continue;
+            const auto& L = sm->nodes[li];
+            const size_t g = static_cast<size_t>(lg[li]);
+            nodes[g].kind = L.kind;
+            if (L.kind == Resolution::Step) {
+              nodes[g].n = L.n;
+              for (int k = 0; k < L.n; ++k) {
+                const size_t c = static_cast<size_t>(L.child[k]);
+                const auto& C = sm->nodes[c];
+                const State cs = C.fl == rs->fl ? rs : semantics::state_at(C.fl, now);
+                const size_t before = nodes.size();
+                int j = get(Config{C.prog, cs, nullptr, 0});
+                ++out.stats.transitions;
+                nodes[g].child_idx[k] = j;
+                lg[c] = j;
+                if (static_cast<size_t>(j) == before) {
+                  reached_fresh[c] = 1;
+                  nodes[static_cast<size_t>(j)].colour = 2;
+                }
+              }
+            } else {
+              end_of(g, L, index.at_index(g).first.s);
+            }
+          }
+          for (auto& [li, p] : sm->leaves) leaf_g.push_back(lg[static_cast<size_t>(li)]);
+        }
+        // The replayed roots' weight goes straight to the ends they reach.
+        size_t at = 0;
+        for (auto& [r, sm] : replayed) {
+          const W wr = std::move(nodes[static_cast<size_t>(r)].w);  // the root's weight leaves it
+          nodes[static_cast<size_t>(r)].w = W{};
+          const State rs = index.at_index(static_cast<size_t>(r)).first.s;
+          for (auto& [li, p] : sm->leaves) {
+            int g = leaf_g[at++];
+            if (support::is_zero(wr)) continue;
+            if (g < 0) {  // below a configuration another root expanded
+              const auto& L = sm->nodes[static_cast<size_t>(li)];
+              const State ls = L.fl == rs->fl ? rs : semantics::state_at(L.fl, now);
+              auto* e = index.find(Config{L.prog, ls, nullptr, 0});
+              if (e) {
+                g = e->second;
+              } else {
+                // Not there: the expansion that reached it first took
+                // another way (the semantics are deterministic, so this does
+                // not happen; if it did, the summary's end still holds now).
+                g = add_leaf(L, ls);
+              }
+            }
+            support::add_product(nodes[static_cast<size_t>(g)].w, wr, p);
+          }
+        }
+        // Summaries of the roots just expanded (their sub-graphs hold only
+        // expanded nodes: a replay adds nodes no expanded one points to).
+        // Last: a store may empty the cache that `hit` points into.
+        for (size_t r = 0; r < nroots; ++r) {
+          if (hit[r] || !rok[r] || !summaries.on()) continue;
+          const Config& rc = index.at_index(r).first;
+          if (rc.aux) continue;
+          // The sub-graph in topological order (reverse post-order).
+          if (stamp.size() < nodes.size()) stamp.resize(nodes.size(), 0);
+          if (local_of.size() < nodes.size()) local_of.resize(nodes.size(), -1);
+          ++stamp_gen;
+          topo.clear();
+          dfs.clear();
+          dfs.push_back(static_cast<int>(r) * 4);
+          stamp[r] = stamp_gen;
+          while (!dfs.empty()) {
+            int g = dfs.back() >> 2, k = dfs.back() & 3;
+            const Node<W>& nd = nodes[static_cast<size_t>(g)];
+            if (nd.kind == Resolution::Step && k < nd.n) {
+              ++dfs.back();
+              int j = nd.child_idx[k];
+              if (stamp[static_cast<size_t>(j)] != stamp_gen) {
+                stamp[static_cast<size_t>(j)] = stamp_gen;
+                dfs.push_back(j * 4);
+              }
+            } else {
+              topo.push_back(g);
+              dfs.pop_back();
+            }
+          }
+          std::reverse(topo.begin(), topo.end());
+          Summary<W> sm;
+          sm.valid = racc[r];
+          sm.nodes.resize(topo.size());
+          for (size_t li = 0; li < topo.size(); ++li) local_of[static_cast<size_t>(topo[li])] = static_cast<int>(li);
+          bool ok = true;
+          for (size_t li = 0; li < topo.size() && ok; ++li) {
+            const size_t g = static_cast<size_t>(topo[li]);
+            const Config& c = index.at_index(g).first;
+            const Node<W>& nd = nodes[g];
+            if (c.aux || !c.s->start.identical(now)) {
+              ok = false;
+              break;
+            }
+            auto& L = sm.nodes[li];
+            L.prog = c.prog;
+            L.fl = c.s->fl;
+            L.kind = nd.kind;
+            L.n = nd.n;
+            if (nd.kind == Resolution::Step) {
+              for (int k = 0; k < nd.n; ++k) L.child[k] = local_of[static_cast<size_t>(nd.child_idx[k])];
+            } else {
+              const End& en = ends[static_cast<size_t>(nd.end)];
+              L.at_prog = en.at.prog;
+              if (nd.kind == Resolution::Jump) {
+                L.time_c = en.time_c;
+                L.time_k = en.time - en.time_c * now;
+              }
+            }
+          }
+          if (!ok || sm.valid.point || !sm.valid.contains(now)) continue;
+          coef.assign(topo.size(), W{});
+          coef[0] = weight_from<W>(Num(1));
+          for (size_t li = 0; li < topo.size(); ++li) {
+            const auto& L = sm.nodes[li];
+            const Node<W>& nd = nodes[static_cast<size_t>(topo[li])];
+            if (L.kind == Resolution::Step) {
+              for (int k = 0; k < L.n; ++k)
+                support::add_product(coef[static_cast<size_t>(L.child[k])], coef[li], weight_from<W>(nd.p[k]));
+            } else {
+              sm.leaves.push_back({static_cast<int>(li), coef[li]});
+            }
+          }
+          summaries.store(rc.prog, rc.s->fl, std::move(sm));
+        }
       }
       if (nodes.size() + live_agenda > out.stats.peak_configurations) {
         out.stats.peak_configurations = nodes.size() + live_agenda;
@@ -320,9 +537,12 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
         for (auto& [t, b] : agenda) bytes += b.bytes() + sizeof(Num) + 4 * sizeof(void*);
         out.stats.peak_config_bytes = bytes;
       }
-      // Propagate weights in topological order (reverse post-order).
-      for (size_t oi = order.size(); oi-- > 0;) {
-        auto& n = nodes[static_cast<size_t>(order[oi])];
+      // Propagate weights in topological order (reverse post-order), then
+      // settle the ends that replays added.
+      const size_t nreplayed = replay_leaves.size();
+      for (size_t oi = order.size() + nreplayed; oi-- > 0;) {
+        const int ni = oi >= nreplayed ? order[oi - nreplayed] : replay_leaves[nreplayed - 1 - oi];
+        auto& n = nodes[static_cast<size_t>(ni)];
         if (support::is_zero(n.w)) continue;
         if (n.cut) {
           out.cut += n.w;

@@ -25,6 +25,7 @@ struct Stats {
   uint64_t states = 0;  // interned world states at the end
   uint64_t decision_nodes = 0;  // solve: decision nodes evaluated
   uint64_t memo_hits = 0;       // solve: decisions and values found in the memo
+  uint64_t replayed = 0;        // roots answered by a whole-time-point summary (projection/summary.hpp; not printed)
 };
 
 template <class W>

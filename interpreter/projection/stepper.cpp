@@ -63,6 +63,7 @@ Resolution PlainStepper::resolve_absolute(const Config& c) {
 }
 
 Resolution PlainStepper::resolve(const Config& c) {
+  last_ = nullptr;
   if (!rel_) return resolve_plain(c);
   const Num& now = c.s->start;
   // Relative arithmetic is exact: times that are not (doubles) or are huge
@@ -77,6 +78,7 @@ Resolution PlainStepper::resolve(const Config& c) {
   Slot* sl = caching && cache_bits_ ? &slot(key) : nullptr;
   if (sl && sl->gen == cache_gen_ && sl->key == key && sl->entry.valid.contains(now)) {
     ++hits_;
+    last_ = &sl->entry;
     return from_cache(sl->entry, c);
   }
   return resolve_miss(c, key, caching);
@@ -152,6 +154,7 @@ Resolution PlainStepper::resolve_miss(const Config& c, const Key& key, bool cach
     en.ch[i] = CachedChild{r.ch[i].p, r.ch[i].c.prog, r.ch[i].c.s->fl, r.ch[i].action};
   }
   store(key, en);
+  last_ = &slot(key).entry;
   return r;
 }
 

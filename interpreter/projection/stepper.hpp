@@ -91,6 +91,17 @@ class Stepper {
     (void)now;
     return prog;
   }
+  // Whole-time-point summaries (projection/summary.hpp): whether this
+  // stepper can say for which times a resolution stays the same.
+  virtual bool summarizable() const { return false; }
+  // Whether the last resolution resolve() returned is the same, relative to
+  // the time, over an interval of times: then `valid` is narrowed to that
+  // interval and, for a Jump, time_c is the coefficient of the time in its
+  // wake time (the wake is time_c * now + k).
+  virtual bool last_reuse(semantics::Validity& valid, Num& time_c) {
+    (void)valid, (void)time_c;
+    return false;
+  }
 };
 
 // The plain projection stepper: turn(δ, s) repeated through silent steps.
@@ -107,6 +118,14 @@ class PlainStepper : public Stepper {
   // The cached resolutions are roots of the collection (the cache is bounded).
   void prune_dead() override;
   T absolute(T prog, const Num& now) override { return rel_ ? e_.absolute(prog, now) : prog; }
+  bool summarizable() const override { return rel_ && collectable(); }
+  // The cache entry the last resolution came from or went into.
+  bool last_reuse(semantics::Validity& valid, Num& time_c) override {
+    if (!last_) return false;
+    valid.intersect(last_->valid);
+    time_c = last_->time_c;
+    return true;
+  }
   // Resolutions answered from the cache, and computed (relative mode).
   uint64_t cache_hits() const { return hits_; }
   uint64_t cache_misses() const { return misses_; }
@@ -157,6 +176,7 @@ class PlainStepper : public Stepper {
   unsigned cache_bits_ = 0;
   uint64_t cache_gen_ = 1, stores_ = 0;
   uint64_t hits_ = 0, misses_ = 0;
+  const Entry* last_ = nullptr;  // the entry of the last resolution (nullptr: not cached)
 };
 
 // Limits shared by every driver.

@@ -60,7 +60,7 @@ T Engine::expand_call(T call) {
       auto key = std::make_pair(call, ctx_);
       auto pit = prelude_cache_.find(key);
       if (pit != prelude_cache_.end()) return pit->second;
-      T body = ast::relocate(ast::subst(p->body, b), ast::new_occurrence(site));
+      T body = ast::relocate(ast::subst(p->body, b), ast::site_occurrence(site));
       prelude_cache_.emplace(key, body);
       return body;
     }

@@ -53,6 +53,8 @@ struct Validity {
   Num lo, hi;
   bool lo_strict = false, hi_strict = false;
   bool contains(const Num& now) const;
+  // Narrows this interval to its intersection with o.
+  void intersect(const Validity& o);
 };
 
 // Thrown in relative mode where a construct needs the absolute time in a way

@@ -21,6 +21,13 @@ bool Validity::contains(const Num& now) const {
   return true;
 }
 
+void Validity::intersect(const Validity& o) {
+  point = point || o.point;
+  int l = o.lo.compare(lo), h = o.hi.compare(hi);
+  if (l > 0 || (l == 0 && o.lo_strict)) lo = o.lo, lo_strict = o.lo_strict || (l == 0 && lo_strict);
+  if (h < 0 || (h == 0 && o.hi_strict)) hi = o.hi, hi_strict = o.hi_strict || (h == 0 && hi_strict);
+}
+
 void Engine::begin_validity(const Num& now) {
   valid_now_ = now;
   valid_ = Validity{};

@@ -57,6 +57,13 @@ proc(tenths, [waitTime(0.1), prob(0.5, up, down), waitTime(0.2), stamp, ?(start 
 proc(race, conc([waitTime(3), up], [waitTime(2), prob(0.5, up, down), waitTime(2), finish])).
 % A loop whose body waits a time that depends on the state.
 proc(slow(N), while(start < N, [prob(0.5, up, down), waitTime(heads + 1)])).
+% Roots that meet within their time point: after an up the run has one more
+% test to pass, so the runs with equal heads meet at the loop (summaries of
+% the two roots share their sub-graph below it).
+proc(overlap(N), while(start < N, prob(0.5, [up, waitTime(1), ?(true)], waitTime(1)))).
+% A branch of probability 0: its configurations are expanded and counted,
+% but weigh nothing.
+proc(zero(N), while(start < N, [prob(0, up, down), prob(0.5, up, down), waitTime(1)])).
 )pg";
 
 }  // namespace
@@ -142,7 +149,8 @@ TEST_CASE("reltime: the relative stepper gives the absolute engine's results exa
     const char* expr;
   };
   for (Case c : {Case{"coins(12)", "heads"}, Case{"tenths", "heads"}, Case{"tenths", "last"},
-                 Case{"race", "heads"}, Case{"slow(9)", "heads"}, Case{"slow(9)", "start"}}) {
+                 Case{"race", "heads"}, Case{"slow(9)", "heads"}, Case{"slow(9)", "start"},
+                 Case{"overlap(10)", "heads"}, Case{"zero(10)", "heads"}}) {
     INFO(c.prog << " by " << c.expr);
     auto starts = starts_for(w, term(c.prog));
     Limits lim;
@@ -159,7 +167,26 @@ TEST_CASE("reltime: the relative stepper gives the absolute engine's results exa
     CHECK(finals_by(w, orl, c.expr) == finals_by(w, oa, c.expr));
     CHECK(orl.stats.configurations == oa.stats.configurations);
     CHECK(orl.stats.merges == oa.stats.merges);
-    if (std::string(c.prog) == "coins(12)") CHECK(rel.cache_hits() > 0);
+    CHECK(orl.stats.transitions == oa.stats.transitions);
+    CHECK(orl.stats.peak_configurations == oa.stats.peak_configurations);
+    CHECK(oa.stats.replayed == 0);  // the absolute stepper has no summaries
+    if (std::string(c.prog) == "coins(12)" || std::string(c.prog) == "overlap(10)" || std::string(c.prog) == "zero(10)") {
+      CHECK(rel.cache_hits() > 0);
+      // Whole time points answered from summaries (projection/summary.hpp).
+      CHECK(orl.stats.replayed > 0);
+    }
+    // Double mode through the summaries: the same counts, the same masses
+    // up to rounding.
+    semantics::Engine eda(w.d), edr(w.d);
+    PlainStepper dabs(eda, false), drel(edr, true);
+    auto da = projection::project_exact<double>(dabs, starts, lim);
+    auto dr = projection::project_exact<double>(drel, starts, lim);
+    REQUIRE_FALSE(da.error);
+    REQUIRE_FALSE(dr.error);
+    CHECK(dr.final == Approx(da.final).epsilon(1e-12));
+    CHECK(dr.stats.configurations == da.stats.configurations);
+    CHECK(dr.stats.transitions == da.stats.transitions);
+    CHECK(dr.stats.merges == da.stats.merges);
   }
 }
 
@@ -176,6 +203,20 @@ TEST_CASE("reltime: hand values through the cache", "[reltime]") {
     CHECK(m["5"] == Rational(63, 256));
     CHECK(m["0"] == Rational(1, 1024));
     CHECK(m["10"] == Rational(1, 1024));
+    CHECK(o.stats.replayed > 0);
+    // The same distribution where runs meet within a time point (overlap)
+    // and past a branch of probability 0 (zero): Binomial(10, 1/2) again.
+    for (const char* p : {"overlap(10)", "zero(10)"}) {
+      INFO(p);
+      auto o2 = projection::project_exact<Rational>(st, starts_for(w, term(p)), lim);
+      REQUIRE_FALSE(o2.error);
+      CHECK(o2.stats.replayed > 0);
+      CHECK(o2.final == Rational(1));
+      auto m2 = finals_by(w, o2, "heads");
+      CHECK(m2["5"] == Rational(63, 256));
+      CHECK(m2["10"] == Rational(1, 1024));
+      CHECK(m2.count("11") == 0);
+    }
   }
   {
     // tenths: stamp runs at 0.1 + 0.2 = 0.3 (last = 0.3 = 3/10) whatever the

@@ -1,0 +1,98 @@
+// Whole-time-point summaries for exact projection (docs/architecture.md,
+// "Time-point summaries"): what one root configuration does within its time
+// point, kept across time points for the times at which it is the same.
+//
+// A summary is the root's sub-graph at its time point, as the depth-first
+// expansion found it (each configuration a program and the fluents at that
+// time, in a topological order, the root first), with every end of it
+// (final, blocked, or a jump to a later time) and the probability with
+// which the root reaches it. When the root comes back at a later time point
+// inside the summary's interval of validity, the driver replays the
+// sub-graph's keys through the time point's index (so configurations,
+// transitions and merges are counted exactly as by expanding it) and adds
+// root weight x probability to each end, instead of resolving and
+// propagating node by node. Only relative steppers (PlainStepper in merged
+// exact projection) can say for which times a resolution stays the same.
+#pragma once
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+#include "projection/stepper.hpp"
+
+namespace pg::projection {
+
+template <class W>
+struct Summary {
+  struct Local {
+    T prog = nullptr;
+    semantics::Fluents fl = nullptr;
+    uint8_t kind = 0;  // Resolution::Kind
+    uint8_t n = 0;     // Step: children
+    int child[2] = {-1, -1};
+    T at_prog = nullptr;  // Jump: the program after the jump (already shifted)
+    Num time_c, time_k;   // Jump: the wake time is time_c * now + time_k
+  };
+  semantics::Validity valid;
+  std::vector<Local> nodes;                 // topological order; nodes[0] is the root
+  std::vector<std::pair<int, W>> leaves;    // (local end node, probability of reaching it)
+};
+
+// The summaries of one projection, keyed by the root's program and fluents.
+// Given up when they do not pay (configurations that never come back).
+template <class W>
+class SummaryCache {
+ public:
+  struct Key {
+    T prog;
+    semantics::Fluents fl;
+    bool operator==(const Key& o) const { return prog == o.prog && fl == o.fl; }
+  };
+  struct KeyHash {
+    size_t operator()(const Key& k) const {
+      return (reinterpret_cast<size_t>(k.prog) * 0x9e3779b97f4a7c15ull) ^ (reinterpret_cast<size_t>(k.fl) >> 3);
+    }
+  };
+
+  explicit SummaryCache(bool on) : on_(on) {}
+  bool on() const { return on_; }
+
+  // The summary of (prog, fl) valid at `now`, or nullptr.
+  const Summary<W>* find(T prog, semantics::Fluents fl, const Num& now) {
+    auto it = map_.find(Key{prog, fl});
+    if (it == map_.end() || !it->second.valid.contains(now)) return nullptr;
+    ++hits_;
+    return &it->second;
+  }
+  void store(T prog, semantics::Fluents fl, Summary<W>&& s) {
+    ++builds_;
+    // A cache that does not pay is given up; a full one starts again.
+    if (builds_ > 2048 && hits_ * 8 < builds_) {
+      on_ = false;
+      map_.clear();
+      return;
+    }
+    if (map_.size() >= kMaxEntries) map_.clear();
+    map_.insert_or_assign(Key{prog, fl}, std::move(s));
+  }
+  // The summaries' terms and fluents are roots of a collection.
+  void mark() const {
+    for (auto& [k, s] : map_) {
+      for (auto& l : s.nodes) {
+        ast::gc::mark(l.prog);
+        semantics::state_gc::mark(l.fl);
+        if (l.at_prog) ast::gc::mark(l.at_prog);
+      }
+    }
+  }
+  uint64_t hits() const { return hits_; }
+  uint64_t builds() const { return builds_; }
+
+ private:
+  static constexpr size_t kMaxEntries = size_t{1} << 16;
+  bool on_;
+  std::unordered_map<Key, Summary<W>, KeyHash> map_;
+  uint64_t hits_ = 0, builds_ = 0;
+};
+
+}  // namespace pg::projection
