@@ -5,6 +5,7 @@
 #include <fstream>
 #include <memory>
 #include <queue>
+#include <type_traits>
 #include <unordered_map>
 
 #include "ast/printer.hpp"
@@ -128,19 +129,23 @@ class Collection {
 // kept in insertion order).
 template <class W>
 struct Node {
+  // Step probabilities as the weight type where that is exact (double mode:
+  // a Num probability becomes a double anyway when it is multiplied in).
+  using P = std::conditional_t<std::is_same_v<W, double>, double, Num>;
   W w{};
-  Num p[2];                  // Step: the children's probabilities
-  int child_idx[2] = {-1, -1};
-  int end = -1;              // Final/Blocked/Jump: index into ends
+  P p[2];                    // Step: the children's probabilities
+  int child_idx[2] = {-1, -1};  // Step: the children; otherwise child_idx[0] is end()
   uint8_t kind = 0;          // Resolution::Kind
   uint8_t n = 0;             // Step: children
   uint8_t colour = 0;        // 0 new, 1 on stack, 2 done
   bool cut = false;          // --max-steps reached before a step
   uint32_t depth = 0;        // STEPs from a root of the time point (no progress past kMaxInstantSteps)
+  // Final/Blocked/Jump, and a Step cut under --explain: index into ends.
+  int& end() { return child_idx[0]; }
+  int end() const { return child_idx[0]; }
 };
 struct End {
-  Config at;
-  Num time;
+  Config at;   // Jump: at.s is already at the wake time
   Num time_c;  // Jump, with summaries: the wake time's coefficient of now (Stepper::last_reuse)
 };
 
@@ -188,7 +193,7 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
   };
   std::vector<Node<W>> nodes;
   std::vector<End> ends;
-  support::FlatMap<Config, int, ConfigHash> index;
+  support::FlatIndex<Config, ConfigHash> index;
   std::vector<int> order, stack;
   Collection gc(st.collectable(), lim.collect_min);
   // Whole-time-point summaries (projection/summary.hpp): not where a time
@@ -253,7 +258,7 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
         return a.first.steps < b.first.steps;
       });
       auto get = [&](const Config& c) -> int {
-        auto [e, fresh] = index.emplace(c, static_cast<int>(nodes.size()));
+        auto [i, fresh] = index.insert(c);
         if (fresh) {
           nodes.push_back(Node<W>{});
           ++out.stats.configurations;
@@ -261,7 +266,7 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
         } else {
           ++out.stats.merges;
         }
-        return e->second;
+        return i;
       };
       for (auto& [c, w] : roots) {
         int i = get(c);
@@ -273,7 +278,7 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
       replay_leaves.clear();
       if (summaries.on())
         for (size_t r = 0; r < nroots; ++r) {
-          const Config& c = index.at_index(r).first;
+          const Config& c = index.at(r);
           if (!c.aux) hit[r] = summaries.find(c.prog, c.s->fl, now);
         }
       // Depth-first expansion; a back edge is a loop that makes no progress in time.
@@ -296,7 +301,7 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
           auto& n = nodes[static_cast<size_t>(i)];
           if (n.colour == 0) {
             n.colour = 1;
-            const Config key = index.at_index(static_cast<size_t>(i)).first;
+            const Config key = index.at(static_cast<size_t>(i));
             Resolution res = st.resolve(key);
             if (res.kind == Resolution::Error) throw std::move(*res.error);
             Num time_c;
@@ -319,7 +324,7 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
                 auto& cn = nodes[static_cast<size_t>(j)];
                 if (cn.colour == 1)  // on the stack: the configuration recurs at this time point
                   throw semantics::no_progress(st.engine(), semantics::NoProgress::Recurs,
-                                               st.absolute(index.at_index(static_cast<size_t>(j)).first.prog, now), now);
+                                               st.absolute(index.at(static_cast<size_t>(j)).prog, now), now);
                 if (cn.colour == 0) {
                   cn.depth = depth;
                   stack.push_back(j);
@@ -332,14 +337,17 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
             nd.kind = static_cast<uint8_t>(res.kind);
             if (res.kind == Resolution::Step) {
               nd.n = static_cast<uint8_t>(res.n);
-              for (int k = 0; k < res.n; ++k) nd.p[k] = res.ch[k].p;
+              for (int k = 0; k < res.n; ++k) {
+                if constexpr (std::is_same_v<W, double>) nd.p[k] = weight_from<W>(res.ch[k].p);
+                else nd.p[k] = res.ch[k].p;
+              }
             } else {
-              nd.end = static_cast<int>(ends.size());
-              ends.push_back(End{res.at, res.time, std::move(time_c)});
+              nd.end() = static_cast<int>(ends.size());
+              ends.push_back(End{res.at, std::move(time_c)});
             }
             if (cut && lim.explain) {  // where the run is when --max-steps cuts it
-              nd.end = static_cast<int>(ends.size());
-              ends.push_back(End{res.at, res.time, Num()});
+              nd.end() = static_cast<int>(ends.size());
+              ends.push_back(End{res.at, Num()});
             }
             if (lim.max_configs && nodes.size() + live_agenda + extra_nodes + extra_agenda > *lim.max_configs)
               throw RuntimeError{{}, "more than " + std::to_string(*lim.max_configs) +
@@ -371,13 +379,13 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
         leaf_g.clear();
         // An end node of a replay: where its run goes (ls: its state now).
         auto end_of = [&](size_t g, const typename Summary<W>::Local& L, State ls) {
-          nodes[g].end = static_cast<int>(ends.size());
+          nodes[g].end() = static_cast<int>(ends.size());
           if (L.kind == Resolution::Jump) {
             Num t = L.time_c.is_zero() ? L.time_k : L.time_c == Num(1) ? now + L.time_k : L.time_c * now + L.time_k;
             State ts = semantics::with_start(ls, t);
-            ends.push_back(End{Config{L.at_prog, ts, nullptr, 0}, std::move(t), Num()});
+            ends.push_back(End{Config{L.at_prog, ts, nullptr, 0}, Num()});
           } else {
-            ends.push_back(End{Config{L.at_prog, ls, nullptr, 0}, now, Num()});
+            ends.push_back(End{Config{L.at_prog, ls, nullptr, 0}, Num()});
           }
           replay_leaves.push_back(static_cast<int>(g));
         };
@@ -399,7 +407,7 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
           lg[0] = static_cast<int>(r);
           reached_fresh[0] = 1;
           nodes[r].colour = 2;
-          const State rs = index.at_index(r).first.s;
+          const State rs = index.at(r).s;
           for (size_t li = 0; li < nl; ++li) {
             if (!reached_fresh[li]) continue;
             const auto& L = sm->nodes[li];
@@ -422,7 +430,7 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
                 }
               }
             } else {
-              end_of(g, L, index.at_index(g).first.s);
+              end_of(g, L, index.at(g).s);
             }
           }
           for (auto& [li, p] : sm->leaves) leaf_g.push_back(lg[static_cast<size_t>(li)]);
@@ -432,17 +440,15 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
         for (auto& [r, sm] : replayed) {
           const W wr = std::move(nodes[static_cast<size_t>(r)].w);  // the root's weight leaves it
           nodes[static_cast<size_t>(r)].w = W{};
-          const State rs = index.at_index(static_cast<size_t>(r)).first.s;
+          const State rs = index.at(static_cast<size_t>(r)).s;
           for (auto& [li, p] : sm->leaves) {
             int g = leaf_g[at++];
             if (support::is_zero(wr)) continue;
             if (g < 0) {  // below a configuration another root expanded
               const auto& L = sm->nodes[static_cast<size_t>(li)];
               const State ls = L.fl == rs->fl ? rs : semantics::state_at(L.fl, now);
-              auto* e = index.find(Config{L.prog, ls, nullptr, 0});
-              if (e) {
-                g = e->second;
-              } else {
+              g = index.find(Config{L.prog, ls, nullptr, 0});
+              if (g < 0) {
                 // Not there: the expansion that reached it first took
                 // another way (the semantics are deterministic, so this does
                 // not happen; if it did, the summary's end still holds now).
@@ -457,7 +463,7 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
         // Last: a store may empty the cache that `hit` points into.
         for (size_t r = 0; r < nroots; ++r) {
           if (hit[r] || !rok[r] || !summaries.on()) continue;
-          const Config& rc = index.at_index(r).first;
+          const Config& rc = index.at(r);
           if (rc.aux) continue;
           // The sub-graph in topological order (reverse post-order).
           if (stamp.size() < nodes.size()) stamp.resize(nodes.size(), 0);
@@ -490,7 +496,7 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
           bool ok = true;
           for (size_t li = 0; li < topo.size() && ok; ++li) {
             const size_t g = static_cast<size_t>(topo[li]);
-            const Config& c = index.at_index(g).first;
+            const Config& c = index.at(g);
             const Node<W>& nd = nodes[g];
             if (c.aux || !c.s->start.identical(now)) {
               ok = false;
@@ -504,11 +510,11 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
             if (nd.kind == Resolution::Step) {
               for (int k = 0; k < nd.n; ++k) L.child[k] = local_of[static_cast<size_t>(nd.child_idx[k])];
             } else {
-              const End& en = ends[static_cast<size_t>(nd.end)];
+              const End& en = ends[static_cast<size_t>(nd.end())];
               L.at_prog = en.at.prog;
               if (nd.kind == Resolution::Jump) {
                 L.time_c = en.time_c;
-                L.time_k = en.time - en.time_c * now;
+                L.time_k = en.at.s->start - en.time_c * now;
               }
             }
           }
@@ -520,7 +526,8 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
             const Node<W>& nd = nodes[static_cast<size_t>(topo[li])];
             if (L.kind == Resolution::Step) {
               for (int k = 0; k < L.n; ++k)
-                support::add_product(coef[static_cast<size_t>(L.child[k])], coef[li], weight_from<W>(nd.p[k]));
+                if constexpr (std::is_same_v<W, double>) support::add_product(coef[static_cast<size_t>(L.child[k])], coef[li], nd.p[k]);
+                else support::add_product(coef[static_cast<size_t>(L.child[k])], coef[li], weight_from<W>(nd.p[k]));
             } else {
               sm.leaves.push_back({static_cast<int>(li), coef[li]});
             }
@@ -546,28 +553,28 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
         if (support::is_zero(n.w)) continue;
         if (n.cut) {
           out.cut += n.w;
-          if (lim.explain) out.cut_ends.push_back(EndConfig<W>{shown(ends[static_cast<size_t>(n.end)].at), n.w, false, now});
+          if (lim.explain) out.cut_ends.push_back(EndConfig<W>{shown(ends[static_cast<size_t>(n.end())].at), n.w, false, now});
           continue;
         }
         switch (static_cast<Resolution::Kind>(n.kind)) {
           case Resolution::Final:
             out.final += n.w;
-            add_end(out.finals, fidx, ends[static_cast<size_t>(n.end)].at, n.w);
+            add_end(out.finals, fidx, ends[static_cast<size_t>(n.end())].at, n.w);
             break;
           case Resolution::Blocked:
             out.blocked += n.w;
-            add_end(out.blockeds, bidx, ends[static_cast<size_t>(n.end)].at, n.w);
-            if (lim.explain) add_stuck(out.stuck_ends, sidx, shown(ends[static_cast<size_t>(n.end)].at), n.w);
+            add_end(out.blockeds, bidx, ends[static_cast<size_t>(n.end())].at, n.w);
+            if (lim.explain) add_stuck(out.stuck_ends, sidx, shown(ends[static_cast<size_t>(n.end())].at), n.w);
             break;
           case Resolution::Jump: {
             ++out.stats.transitions;
-            const End& en = ends[static_cast<size_t>(n.end)];
-            if (lim.horizon && *lim.horizon < en.time) {
+            const End& en = ends[static_cast<size_t>(n.end())];
+            if (lim.horizon && *lim.horizon < en.at.s->start) {
               out.cut += n.w;
               if (lim.explain) out.cut_ends.push_back(EndConfig<W>{shown(en.at), n.w, true, now});
               break;
             }
-            auto [e, fresh] = bucket_at(en.time).emplace(en.at, n.w);
+            auto [e, fresh] = bucket_at(en.at.s->start).emplace(en.at, n.w);
             if (!fresh) {
               e->second += n.w;
               ++out.stats.merges;
@@ -580,7 +587,8 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
           case Resolution::Step:
             for (int k = 0; k < n.n; ++k) {
               auto& cn = nodes[static_cast<size_t>(n.child_idx[k])];
-              support::add_product(cn.w, n.w, weight_from<W>(n.p[k]));
+              if constexpr (std::is_same_v<W, double>) support::add_product(cn.w, n.w, n.p[k]);
+              else support::add_product(cn.w, n.w, weight_from<W>(n.p[k]));
             }
             break;
           case Resolution::Error:  // thrown when resolved

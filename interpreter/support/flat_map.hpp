@@ -3,6 +3,7 @@
 // is deterministic and cheap), the table holds their indices. clear() keeps
 // the memory for the next time point unless it has become far too large.
 #pragma once
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -82,6 +83,69 @@ class FlatMap {
   }
 
   std::vector<Entry> entries_;
+  std::vector<uint32_t> slots_;
+};
+
+// The keys of a FlatMap<K, int> whose values would be the keys' insertion
+// indices (a time point's configurations, numbered as they are found): the
+// same table without the values.
+template <class K, class Hash, class Eq = std::equal_to<K>>
+class FlatIndex {
+ public:
+  FlatIndex() : slots_(16, 0) {}
+
+  // The index of k, inserting it when absent; second: inserted.
+  std::pair<int, bool> insert(const K& k) {
+    size_t mask = slots_.size() - 1;
+    size_t i = support::fmix64(Hash()(k)) & mask;
+    for (;; i = (i + 1) & mask) {
+      uint32_t e = slots_[i];
+      if (e == 0) break;
+      if (Eq()(keys_[e - 1], k)) return {static_cast<int>(e - 1), false};
+    }
+    keys_.push_back(k);
+    slots_[i] = static_cast<uint32_t>(keys_.size());
+    if (keys_.size() * 2 > slots_.size()) rehash(slots_.size() * 2);
+    return {static_cast<int>(keys_.size() - 1), true};
+  }
+  // The index of k, or -1.
+  int find(const K& k) const {
+    size_t mask = slots_.size() - 1;
+    for (size_t i = support::fmix64(Hash()(k)) & mask;; i = (i + 1) & mask) {
+      uint32_t e = slots_[i];
+      if (e == 0) return -1;
+      if (Eq()(keys_[e - 1], k)) return static_cast<int>(e - 1);
+    }
+  }
+  const K& at(size_t i) const { return keys_[i]; }
+  size_t size() const { return keys_.size(); }
+  void clear() {
+    size_t n = keys_.size();
+    keys_.clear();
+    if (slots_.size() > 1024 && n * 8 < slots_.size()) {
+      size_t cap = 16;
+      while (cap < n * 2) cap *= 2;
+      slots_.assign(cap, 0);
+      slots_.shrink_to_fit();
+      if (keys_.capacity() > cap) keys_.shrink_to_fit();
+    } else {
+      std::fill(slots_.begin(), slots_.end(), 0);
+    }
+  }
+  // Bytes held (for --stats estimates).
+  size_t bytes() const { return keys_.capacity() * sizeof(K) + slots_.capacity() * sizeof(uint32_t); }
+
+ private:
+  void rehash(size_t cap) {
+    slots_.assign(cap, 0);
+    size_t mask = cap - 1;
+    for (size_t e = 0; e < keys_.size(); ++e) {
+      size_t i = support::fmix64(Hash()(keys_[e])) & mask;
+      while (slots_[i]) i = (i + 1) & mask;
+      slots_[i] = static_cast<uint32_t>(e + 1);
+    }
+  }
+  std::vector<K> keys_;
   std::vector<uint32_t> slots_;
 };
 
