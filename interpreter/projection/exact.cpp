@@ -196,15 +196,13 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
   support::FlatIndex<Config, ConfigHash> index;
   std::vector<int> order, stack;
   Collection gc(st.collectable(), lim.collect_min);
-  // Whole-time-point summaries (projection/summary.hpp): not where a time
-  // point's count of live configurations, its cut runs or its end
-  // configurations must be seen node by node.
-  SummaryCache<W> summaries(st.summarizable() && gc.on() && !track_steps && !lim.explain && !lim.max_configs);
+  // Whole-time-point summaries (projection/summary.hpp): not where step
+  // counts are part of the configurations (--max-steps) or the cut and
+  // blocked ones are kept for --explain.
+  SummaryCache<W> summaries(st.summarizable() && gc.on() && !track_steps && !lim.explain);
   std::vector<const Summary<W>*> hit;        // per root: its summary, if it holds now
-  std::vector<int> lg, leaf_g, replay_leaves, topo, local_of, dfs;
+  std::vector<int> lg, topo, local_of, dfs;
   std::vector<uint8_t> reached_fresh;
-  std::vector<std::pair<int, const Summary<W>*>> replayed;
-  std::vector<W> coef;
   std::vector<uint32_t> stamp;
   uint32_t stamp_gen = 0;
   std::vector<semantics::Validity> racc;  // per root: where its expansion holds
@@ -273,9 +271,8 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
         nodes[static_cast<size_t>(i)].w += w;
       }
       size_t nroots = nodes.size();
-      // Roots whose summary holds now are replayed after the others are expanded.
+      // Roots whose summary holds now are replayed instead of expanded.
       hit.assign(nroots, nullptr);
-      replay_leaves.clear();
       if (summaries.on())
         for (size_t r = 0; r < nroots; ++r) {
           const Config& c = index.at(r);
@@ -292,7 +289,66 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
       semantics::Validity before_acc = wide;
       bool before_ok = true;
       for (size_t r = 0; r < nroots; ++r) {
-        if (nodes[r].colour || hit[r]) continue;
+        if (nodes[r].colour) continue;
+        if (hit[r]) {
+          // A replay: the summarised root's sub-graph goes through the index
+          // as the expansion would add it (the same configurations,
+          // transitions and merges; a configuration found there already is
+          // not expanded again), each node complete, so that weights
+          // propagate through it as through expanded ones.
+          const Summary<W>& sm = *hit[r];
+          const size_t nl = sm.nodes.size();
+          lg.assign(nl, -1);
+          reached_fresh.assign(nl, 0);
+          lg[0] = static_cast<int>(r);
+          reached_fresh[0] = 1;
+          nodes[r].colour = 2;
+          const State rs = index.at(r).s;
+          for (size_t li = 0; li < nl; ++li) {
+            if (!reached_fresh[li]) continue;
+            const auto& L = sm.nodes[li];
+            const size_t g = static_cast<size_t>(lg[li]);
+            nodes[g].kind = L.kind;
+            if (L.kind == Resolution::Step) {
+              nodes[g].n = L.n;
+              for (int k = 0; k < L.n; ++k) {
+                const size_t c = static_cast<size_t>(L.child[k]);
+                const auto& C = sm.nodes[c];
+                const State cs = C.fl == rs->fl ? rs : semantics::state_at(C.fl, now);
+                const size_t before = nodes.size();
+                int j = get(Config{C.prog, cs, nullptr, 0});
+                ++out.stats.transitions;
+                nodes[g].child_idx[k] = j;
+                nodes[g].p[k] = L.p[k];
+                lg[c] = j;
+                if (static_cast<size_t>(j) == before) {
+                  reached_fresh[c] = 1;
+                  nodes[static_cast<size_t>(j)].colour = 2;
+                }
+              }
+            } else {
+              nodes[g].end() = static_cast<int>(ends.size());
+              const State ls = index.at(g).s;
+              if (L.kind == Resolution::Jump) {
+                Num t = L.time_c.is_zero() ? L.time_k : L.time_c == Num(1) ? now + L.time_k : L.time_c * now + L.time_k;
+                ends.push_back(End{Config{L.at_prog, semantics::with_start(ls, std::move(t)), nullptr, 0}, L.time_c});
+              } else {
+                ends.push_back(End{Config{L.at_prog, ls, nullptr, 0}, Num()});
+              }
+            }
+            if (lim.max_configs && nodes.size() + live_agenda + extra_nodes + extra_agenda > *lim.max_configs)
+              throw RuntimeError{{}, "more than " + std::to_string(*lim.max_configs) +
+                                         " configurations are live (--max-configs); projection stopped"};
+          }
+          // Post-order: a node after everything below it.
+          for (size_t li = nl; li-- > 0;)
+            if (reached_fresh[li]) order.push_back(lg[li]);
+          ++out.stats.replayed;
+          rok[r] = 1;
+          racc[r] = sm.valid;
+          before_acc.intersect(sm.valid);
+          continue;
+        }
         const size_t dfs_start = nodes.size();
         bool joins = false, reuse_ok = summaries.on();
         stack.push_back(static_cast<int>(r));
@@ -371,98 +427,10 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
         }
       }
       if (summaries.on()) {
-        // Replays: the summarised roots' sub-graphs go through the index as
-        // the expansion would have added them (the same configurations,
-        // transitions and merges); a node that exists already is not
-        // expanded again, as in the depth-first expansion.
-        replayed.clear();
-        leaf_g.clear();
-        // An end node of a replay: where its run goes (ls: its state now).
-        auto end_of = [&](size_t g, const typename Summary<W>::Local& L, State ls) {
-          nodes[g].end() = static_cast<int>(ends.size());
-          if (L.kind == Resolution::Jump) {
-            Num t = L.time_c.is_zero() ? L.time_k : L.time_c == Num(1) ? now + L.time_k : L.time_c * now + L.time_k;
-            State ts = semantics::with_start(ls, t);
-            ends.push_back(End{Config{L.at_prog, ts, nullptr, 0}, Num()});
-          } else {
-            ends.push_back(End{Config{L.at_prog, ls, nullptr, 0}, Num()});
-          }
-          replay_leaves.push_back(static_cast<int>(g));
-        };
-        auto add_leaf = [&](const typename Summary<W>::Local& L, State ls) {
-          int g = get(Config{L.prog, ls, nullptr, 0});
-          nodes[static_cast<size_t>(g)].kind = L.kind;
-          nodes[static_cast<size_t>(g)].colour = 2;
-          end_of(static_cast<size_t>(g), L, ls);
-          return g;
-        };
+        // Summaries of the roots just expanded (last: a store may empty the
+        // cache that `hit` points into).
         for (size_t r = 0; r < nroots; ++r) {
-          const Summary<W>* sm = hit[r];
-          if (!sm || nodes[r].colour) continue;  // expanded from another root
-          replayed.push_back({static_cast<int>(r), sm});
-          ++out.stats.replayed;
-          const size_t nl = sm->nodes.size();
-          lg.assign(nl, -1);
-          reached_fresh.assign(nl, 0);
-          lg[0] = static_cast<int>(r);
-          reached_fresh[0] = 1;
-          nodes[r].colour = 2;
-          const State rs = index.at(r).s;
-          for (size_t li = 0; li < nl; ++li) {
-            if (!reached_fresh[li]) continue;
-            const auto& L = sm->nodes[li];
-            const size_t g = static_cast<size_t>(lg[li]);
-            nodes[g].kind = L.kind;
-            if (L.kind == Resolution::Step) {
-              nodes[g].n = L.n;
-              for (int k = 0; k < L.n; ++k) {
-                const size_t c = static_cast<size_t>(L.child[k]);
-                const auto& C = sm->nodes[c];
-                const State cs = C.fl == rs->fl ? rs : semantics::state_at(C.fl, now);
-                const size_t before = nodes.size();
-                int j = get(Config{C.prog, cs, nullptr, 0});
-                ++out.stats.transitions;
-                nodes[g].child_idx[k] = j;
-                lg[c] = j;
-                if (static_cast<size_t>(j) == before) {
-                  reached_fresh[c] = 1;
-                  nodes[static_cast<size_t>(j)].colour = 2;
-                }
-              }
-            } else {
-              end_of(g, L, index.at(g).s);
-            }
-          }
-          for (auto& [li, p] : sm->leaves) leaf_g.push_back(lg[static_cast<size_t>(li)]);
-        }
-        // The replayed roots' weight goes straight to the ends they reach.
-        size_t at = 0;
-        for (auto& [r, sm] : replayed) {
-          const W wr = std::move(nodes[static_cast<size_t>(r)].w);  // the root's weight leaves it
-          nodes[static_cast<size_t>(r)].w = W{};
-          const State rs = index.at(static_cast<size_t>(r)).s;
-          for (auto& [li, p] : sm->leaves) {
-            int g = leaf_g[at++];
-            if (support::is_zero(wr)) continue;
-            if (g < 0) {  // below a configuration another root expanded
-              const auto& L = sm->nodes[static_cast<size_t>(li)];
-              const State ls = L.fl == rs->fl ? rs : semantics::state_at(L.fl, now);
-              g = index.find(Config{L.prog, ls, nullptr, 0});
-              if (g < 0) {
-                // Not there: the expansion that reached it first took
-                // another way (the semantics are deterministic, so this does
-                // not happen; if it did, the summary's end still holds now).
-                g = add_leaf(L, ls);
-              }
-            }
-            support::add_product(nodes[static_cast<size_t>(g)].w, wr, p);
-          }
-        }
-        // Summaries of the roots just expanded (their sub-graphs hold only
-        // expanded nodes: a replay adds nodes no expanded one points to).
-        // Last: a store may empty the cache that `hit` points into.
-        for (size_t r = 0; r < nroots; ++r) {
-          if (hit[r] || !rok[r] || !summaries.on()) continue;
+          if (hit[r] || !rok[r] || !summaries.on()) continue;  // (a replayed root keeps its summary)
           const Config& rc = index.at(r);
           if (rc.aux) continue;
           // The sub-graph in topological order (reverse post-order).
@@ -508,7 +476,10 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
             L.kind = nd.kind;
             L.n = nd.n;
             if (nd.kind == Resolution::Step) {
-              for (int k = 0; k < nd.n; ++k) L.child[k] = local_of[static_cast<size_t>(nd.child_idx[k])];
+              for (int k = 0; k < nd.n; ++k) {
+                L.child[k] = local_of[static_cast<size_t>(nd.child_idx[k])];
+                L.p[k] = nd.p[k];
+              }
             } else {
               const End& en = ends[static_cast<size_t>(nd.end())];
               L.at_prog = en.at.prog;
@@ -519,19 +490,6 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
             }
           }
           if (!ok || sm.valid.point || !sm.valid.contains(now)) continue;
-          coef.assign(topo.size(), W{});
-          coef[0] = weight_from<W>(Num(1));
-          for (size_t li = 0; li < topo.size(); ++li) {
-            const auto& L = sm.nodes[li];
-            const Node<W>& nd = nodes[static_cast<size_t>(topo[li])];
-            if (L.kind == Resolution::Step) {
-              for (int k = 0; k < L.n; ++k)
-                if constexpr (std::is_same_v<W, double>) support::add_product(coef[static_cast<size_t>(L.child[k])], coef[li], nd.p[k]);
-                else support::add_product(coef[static_cast<size_t>(L.child[k])], coef[li], weight_from<W>(nd.p[k]));
-            } else {
-              sm.leaves.push_back({static_cast<int>(li), coef[li]});
-            }
-          }
           summaries.store(rc.prog, rc.s->fl, std::move(sm));
         }
       }
@@ -544,12 +502,9 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
         for (auto& [t, b] : agenda) bytes += b.bytes() + sizeof(Num) + 4 * sizeof(void*);
         out.stats.peak_config_bytes = bytes;
       }
-      // Propagate weights in topological order (reverse post-order), then
-      // settle the ends that replays added.
-      const size_t nreplayed = replay_leaves.size();
-      for (size_t oi = order.size() + nreplayed; oi-- > 0;) {
-        const int ni = oi >= nreplayed ? order[oi - nreplayed] : replay_leaves[nreplayed - 1 - oi];
-        auto& n = nodes[static_cast<size_t>(ni)];
+      // Propagate weights in topological order (reverse post-order).
+      for (size_t oi = order.size(); oi-- > 0;) {
+        auto& n = nodes[static_cast<size_t>(order[oi])];
         if (support::is_zero(n.w)) continue;
         if (n.cut) {
           out.cut += n.w;

@@ -5,16 +5,18 @@
 // A summary is the root's sub-graph at its time point, as the depth-first
 // expansion found it (each configuration a program and the fluents at that
 // time, in a topological order, the root first), with every end of it
-// (final, blocked, or a jump to a later time) and the probability with
-// which the root reaches it. When the root comes back at a later time point
-// inside the summary's interval of validity, the driver replays the
-// sub-graph's keys through the time point's index (so configurations,
-// transitions and merges are counted exactly as by expanding it) and adds
-// root weight x probability to each end, instead of resolving and
-// propagating node by node. Only relative steppers (PlainStepper in merged
-// exact projection) can say for which times a resolution stays the same.
+// (final, blocked, or a jump to a later time). When the root comes back at a
+// later time point inside the summary's interval of validity, the driver
+// replays the
+// sub-graph through the time point's index instead of resolving it node by
+// node: the same configurations, transitions and merges as the expansion,
+// each node complete (kind, children, probabilities, end), so that weights
+// propagate through replayed nodes as through expanded ones. Only relative
+// steppers (PlainStepper in merged exact projection) can say for which
+// times a resolution stays the same.
 #pragma once
 #include <cstdint>
+#include <type_traits>
 #include <unordered_map>
 #include <vector>
 
@@ -30,12 +32,12 @@ struct Summary {
     uint8_t kind = 0;  // Resolution::Kind
     uint8_t n = 0;     // Step: children
     int child[2] = {-1, -1};
+    std::conditional_t<std::is_same_v<W, double>, double, Num> p[2]{};  // Step: as the driver's nodes hold them
     T at_prog = nullptr;  // Jump: the program after the jump (already shifted)
     Num time_c, time_k;   // Jump: the wake time is time_c * now + time_k
   };
   semantics::Validity valid;
-  std::vector<Local> nodes;                 // topological order; nodes[0] is the root
-  std::vector<std::pair<int, W>> leaves;    // (local end node, probability of reaching it)
+  std::vector<Local> nodes;  // topological order; nodes[0] is the root
 };
 
 // The summaries of one projection, keyed by the root's program and fluents.

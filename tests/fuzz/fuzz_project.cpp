@@ -1,7 +1,12 @@
 // libFuzzer target: a program that checks cleanly is projected exactly
-// under tight limits (horizon 50, 200 steps, 2000 configurations), from its
-// initial situations (at most 2000), as pgolog project does: merged, in
+// under tight limits (horizon 20, 100 steps, 500 configurations), from its
+// initial situations (at most 500), as pgolog project does: merged, in
 // relative time, through the resolution cache (docs/architecture.md).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
 #include "check/checker.hpp"
 #include "fuzz_common.hpp"
 #include "projection/exact.hpp"
@@ -22,9 +27,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (diags.has_errors()) return;
     semantics::Engine e(d);
     projection::Limits lim;
-    lim.horizon = support::Num(50);
-    lim.max_steps = 200;
-    lim.max_configs = 2000;
+    lim.horizon = support::Num(20);
+    lim.max_steps = 100;
+    lim.max_configs = 500;
     try {
       auto is = projection::initial_situations(e, lim.max_configs);
       if (is.error) return;  // a located error in the user's program: fine
@@ -36,6 +41,24 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       for (auto& [w, s] : init) starts.push_back({w, projection::Config{prog, s, nullptr, 0}});
       auto o = projection::project_exact<double>(st, starts, lim);
       if (!o.error) (void)projection::make_report(e, o, {}, false, nullptr);
+      // Differential: a projection that no limit cut is projected again
+      // without --max-steps, where whole-time-point summaries replay the
+      // time points that come back (projection/summary.hpp); it explores
+      // the same runs (none was cut), so it ends as soon, and its masses
+      // must be the same up to rounding.
+      if (!o.error && o.cut == 0) {
+        projection::Limits l2 = lim;
+        l2.max_steps.reset();
+        semantics::Engine e2(d);
+        projection::PlainStepper st2(e2, /*relative=*/true);
+        auto o2 = projection::project_exact<double>(st2, starts, l2);
+        auto near = [](double a, double b) { return std::fabs(a - b) <= 1e-9 * std::max({1.0, std::fabs(a), std::fabs(b)}); };
+        if (o2.error != o.error || !near(o2.final, o.final) || !near(o2.blocked, o.blocked) || !near(o2.cut, o.cut)) {
+          std::fprintf(stderr, "fuzz_project: projections differ: final %.17g/%.17g blocked %.17g/%.17g cut %.17g/%.17g error %d/%d %s\n",
+                       o.final, o2.final, o.blocked, o2.blocked, o.cut, o2.cut, o.error, o2.error, o2.error_message.c_str());
+          std::abort();
+        }
+      }
     } catch (const semantics::RuntimeError&) {
       // a located error in the user's program: fine
     }
