@@ -104,6 +104,19 @@ class Stepper {
   }
 };
 
+// A configuration's program and the fluent part of its state: what a
+// resolution depends on besides the time (the caches of relative mode).
+struct ProgFluents {
+  T prog;
+  semantics::Fluents fl;
+  bool operator==(const ProgFluents& o) const { return prog == o.prog && fl == o.fl; }
+};
+struct ProgFluentsHash {
+  size_t operator()(const ProgFluents& k) const {
+    return (reinterpret_cast<size_t>(k.prog) * 0x9e3779b97f4a7c15ull) ^ (reinterpret_cast<size_t>(k.fl) >> 3);
+  }
+};
+
 // The plain projection stepper: turn(δ, s) repeated through silent steps.
 // Relative (for exact projection, docs/architecture.md "Relative time"):
 // programs hold times relative to their configuration's, and a resolution
@@ -132,16 +145,8 @@ class PlainStepper : public Stepper {
 
  private:
 
-  struct Key {
-    T prog;
-    semantics::Fluents fl;
-    bool operator==(const Key& o) const { return prog == o.prog && fl == o.fl; }
-  };
-  struct KeyHash {
-    size_t operator()(const Key& k) const {
-      return (reinterpret_cast<size_t>(k.prog) * 0x9e3779b97f4a7c15ull) ^ (reinterpret_cast<size_t>(k.fl) >> 3);
-    }
-  };
+  using Key = ProgFluents;
+  using KeyHash = ProgFluentsHash;
   struct CachedChild {
     Num p;
     T prog = nullptr;

@@ -45,16 +45,7 @@ struct Summary {
 template <class W>
 class SummaryCache {
  public:
-  struct Key {
-    T prog;
-    semantics::Fluents fl;
-    bool operator==(const Key& o) const { return prog == o.prog && fl == o.fl; }
-  };
-  struct KeyHash {
-    size_t operator()(const Key& k) const {
-      return (reinterpret_cast<size_t>(k.prog) * 0x9e3779b97f4a7c15ull) ^ (reinterpret_cast<size_t>(k.fl) >> 3);
-    }
-  };
+  using Key = ProgFluents;
 
   explicit SummaryCache(bool on) : on_(on) {}
   bool on() const { return on_; }
@@ -93,7 +84,7 @@ class SummaryCache {
  private:
   static constexpr size_t kMaxEntries = size_t{1} << 16;
   bool on_;
-  std::unordered_map<Key, Summary<W>, KeyHash> map_;
+  std::unordered_map<Key, Summary<W>, ProgFluentsHash> map_;
   uint64_t hits_ = 0, builds_ = 0;
 };
 

@@ -14,6 +14,23 @@
 
 namespace pg::support {
 
+// Empties a table of entries and slots for the next time point, keeping the
+// memory unless it has become far too large for what it held.
+template <class E>
+void clear_table(std::vector<E>& entries, std::vector<uint32_t>& slots) {
+  size_t n = entries.size();
+  entries.clear();
+  if (slots.size() > 1024 && n * 8 < slots.size()) {
+    size_t cap = 16;
+    while (cap < n * 2) cap *= 2;
+    slots.assign(cap, 0);
+    slots.shrink_to_fit();
+    if (entries.capacity() > cap) entries.shrink_to_fit();
+  } else {
+    std::fill(slots.begin(), slots.end(), 0);
+  }
+}
+
 template <class K, class V, class Hash, class Eq = std::equal_to<K>>
 class FlatMap {
  public:
@@ -46,19 +63,7 @@ class FlatMap {
     }
   }
 
-  void clear() {
-    size_t n = entries_.size();
-    entries_.clear();
-    if (slots_.size() > 1024 && n * 8 < slots_.size()) {
-      size_t cap = 16;
-      while (cap < n * 2) cap *= 2;
-      slots_.assign(cap, 0);
-      slots_.shrink_to_fit();
-      if (entries_.capacity() > cap) entries_.shrink_to_fit();
-    } else {
-      std::fill(slots_.begin(), slots_.end(), 0);
-    }
-  }
+  void clear() { clear_table(entries_, slots_); }
 
   size_t size() const { return entries_.size(); }
   bool empty() const { return entries_.empty(); }
@@ -119,19 +124,7 @@ class FlatIndex {
   }
   const K& at(size_t i) const { return keys_[i]; }
   size_t size() const { return keys_.size(); }
-  void clear() {
-    size_t n = keys_.size();
-    keys_.clear();
-    if (slots_.size() > 1024 && n * 8 < slots_.size()) {
-      size_t cap = 16;
-      while (cap < n * 2) cap *= 2;
-      slots_.assign(cap, 0);
-      slots_.shrink_to_fit();
-      if (keys_.capacity() > cap) keys_.shrink_to_fit();
-    } else {
-      std::fill(slots_.begin(), slots_.end(), 0);
-    }
-  }
+  void clear() { clear_table(keys_, slots_); }
   // Bytes held (for --stats estimates).
   size_t bytes() const { return keys_.capacity() * sizeof(K) + slots_.capacity() * sizeof(uint32_t); }
 
