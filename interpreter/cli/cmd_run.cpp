@@ -45,9 +45,13 @@ int do_run(semantics::Engine& e, const std::vector<std::pair<support::Num, seman
   if (ro.particles) u.set_particles(ro.particles, projection::mix_seed(ro.seed, 2));
   auto b0 = u.initial(init);
   RunPrinter pr(d, json, !ro.watch.empty());
+  // A run that waits (for the environment, for the wall clock) shows each event at once.
+  pr.set_flush_each(!ro.env_command.empty() || ro.clock == online::Clock::Realtime);
   auto sink = [&](const online::Event& ev) {
     pr.event(ev);
-    for (auto& w : u.take_warnings()) std::cerr << "pgolog run: warning: " << w << "\n";
+    auto warnings = u.take_warnings();
+    if (!warnings.empty()) pr.flush();  // the events before the warnings, as on a terminal
+    for (auto& w : warnings) std::cerr << "pgolog run: warning: " << w << "\n";
   };
   if (ro.env_command.empty()) {
     // The true initial situation: drawn from the prior, or the one --truth fixes.

@@ -61,14 +61,17 @@ void* thread_main(void* p) {
   try {
     a->rc = real_main(a->argv);
   } catch (const std::bad_alloc&) {
+    std::cout.flush();  // what was printed (a run's buffered events) before the error
     std::string ceiling = pg::cli::memory_ceiling_text();
     std::cerr << "pgolog: error: out of memory" << (ceiling.empty() ? "" : " (the memory ceiling is " + ceiling + ", --max-memory SIZE)")
               << "; try --max-configs N to stop earlier, or --samples N\n";
     a->rc = 1;
   } catch (const pg::semantics::RuntimeError& e) {
+    std::cout.flush();
     pg::cli::print_runtime_error(e);
     a->rc = 1;
   } catch (const std::exception& e) {
+    std::cout.flush();
     std::cerr << "pgolog: internal error: " << e.what() << "\n";
     a->rc = 1;
   }

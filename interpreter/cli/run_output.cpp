@@ -125,7 +125,19 @@ void RunPrinter::event(const online::Event& ev) {
       out_ << fmt::format("{:<8} {:<11} {:<26}{}\n", t, ev.source, ast::show(ev.action), bel);
     }
   }
-  out_.flush();
+  done_event(ev.source == "end");
+}
+
+void RunPrinter::done_event(bool end) {
+  if (flush_each_ || end) {
+    flush();
+    return;
+  }
+  auto now = std::chrono::steady_clock::now();
+  if (now - last_flush_ >= kFlushInterval) {
+    out_.flush();
+    last_flush_ = now;
+  }
 }
 
 }  // namespace pg::cli
