@@ -64,33 +64,40 @@ std::vector<Entry<W>> Updater<W>::resample(std::vector<Entry<W>> es) {
 }
 
 template <class W>
-Belief<W> Updater<W>::make(std::vector<Entry<W>> es) {
+bool Updater<W>::normalise(std::vector<Entry<W>>& es, std::vector<Entry<W>>& entries) {
   std::sort(es.begin(), es.end(), [](const Entry<W>& a, const Entry<W>& b) {
     if (a.s->id != b.s->id) return a.s->id < b.s->id;
     return a.ll->id < b.ll->id;
   });
-  BeliefNode<W> n;
+  entries.clear();
   W total{};
   for (auto& e : es) {
     if (support::is_zero(e.w)) continue;
-    if (!n.entries.empty() && n.entries.back().s == e.s && n.entries.back().ll == e.ll) {
-      n.entries.back().w += e.w;
+    if (!entries.empty() && entries.back().s == e.s && entries.back().ll == e.ll) {
+      entries.back().w += e.w;
     } else {
-      n.entries.push_back(e);
+      entries.push_back(e);
     }
     total += e.w;
   }
-  if (n.entries.empty()) return nullptr;
+  if (entries.empty()) return false;
   resampled_last_ = false;
-  if (particles_ && n.entries.size() > particles_) {
+  if (particles_ && entries.size() > particles_) {
     resampled_last_ = true;
-    n.entries = resample(std::move(n.entries));
+    entries = resample(std::move(entries));
     total = W{};
-    for (auto& e : n.entries) total += e.w;
+    for (auto& e : entries) total += e.w;
   }
+  for (auto& e : entries) e.w /= total;
+  return true;
+}
+
+template <class W>
+Belief<W> Updater<W>::make(std::vector<Entry<W>> es) {
+  BeliefNode<W> n;
+  if (!normalise(es, n.entries)) return nullptr;
   size_t h = 1469598103934665603ull;
   for (auto& e : n.entries) {
-    e.w /= total;
     h = (h ^ e.s->id) * 1099511628211ull;
     h = (h ^ e.ll->id) * 1099511628211ull;
     h = (h ^ support::weight_hash(e.w)) * 1099511628211ull;
@@ -179,17 +186,35 @@ Belief<W> Updater<W>::advance(Belief<W> b, const Num& t) {
 }
 
 template <class W>
+const std::vector<Entry<W>>* Updater<W>::advanced(Belief<W> b, const Num& t, Belief<W>& a) {
+  if (particles_) {  // the advanced belief itself: approx_ marks what descends from a resampling
+    a = advance(b, t);
+    return &a->entries;
+  }
+  // Without particles the advanced belief is only a step on the way: its
+  // entries are what make() would intern (sorted, merged, normalised), not
+  // interned themselves.
+  a = nullptr;
+  raw_.clear();
+  for (auto& en : b->entries) advance_entry(en, t, raw_);
+  if (!normalise(raw_, adv_)) throw RuntimeError{{}, "internal error: a belief advanced to no configuration"};
+  return &adv_;
+}
+
+template <class W>
 Belief<W> Updater<W>::act(Belief<W> b, T g, const Num& t) {
   auto key = std::make_tuple(static_cast<const void*>(b), g, t);
   auto it = act_cache_.find(key);
   if (it != act_cache_.end()) return it->second;
-  Belief<W> a = advance(b, t);
+  Belief<W> a;
+  const std::vector<Entry<W>>& entries = *advanced(b, t, a);
   std::vector<Entry<W>> out;
+  out.reserve(entries.size());
   const semantics::BeliefView* saved = e_.belief();
   e_.set_belief(nullptr);
-  for (auto& en : a->entries) out.push_back(Entry<W>{e_.apply(g, en.s), en.ll, en.w});
+  for (auto& en : entries) out.push_back(Entry<W>{e_.apply(g, en.s), en.ll, en.w});
   e_.set_belief(saved);
-  Belief<W> r = mark(make(std::move(out)), a);
+  Belief<W> r = mark(make(std::move(out)), a ? a : b);
   act_cache_.emplace(key, r);
   return r;
 }
@@ -202,11 +227,12 @@ std::optional<Belief<W>> Updater<W>::observe(Belief<W> b, T reply, const Num& t)
     if (!it->second) return std::nullopt;
     return it->second;
   }
-  Belief<W> a = advance(b, t);
+  Belief<W> a;
+  const std::vector<Entry<W>>& entries = *advanced(b, t, a);
   std::vector<Entry<W>> out;
   {
     NoBelief no_belief(e_);
-    for (auto& en : a->entries) {
+    for (auto& en : entries) {
       // Keeps the entries that are about to execute exactly this reply.
       semantics::Walk w = semantics::walk(e_, en.ll, en.s);
       if (w.error) throw std::move(*w.error);
@@ -226,7 +252,7 @@ std::optional<Belief<W>> Updater<W>::observe(Belief<W> b, T reply, const Num& t)
                           " of the particles (about " + std::to_string(static_cast<long long>(eff)) + " of " +
                           std::to_string(particles_) + "); consider more --particles");
   }
-  Belief<W> r = mark(make(std::move(out)), a);
+  Belief<W> r = mark(make(std::move(out)), a ? a : b);
   obs_cache_.emplace(key, r);
   if (!r) return std::nullopt;
   return r;

@@ -76,6 +76,14 @@ class Updater {
 
  private:
   void advance_entry(const Entry<W>& en, const Num& t, std::vector<Entry<W>>& out);
+  // make()'s entries of es (sorted, merged, normalised; resampled with
+  // particles) into `entries`; false when none has a weight.
+  bool normalise(std::vector<Entry<W>>& es, std::vector<Entry<W>>& entries);
+  // The entries of b advanced to t, for act and observe: advance(b, t)'s
+  // (set into a) with particles, else the same entries not interned (a =
+  // nullptr; valid until the next call).
+  const std::vector<Entry<W>>* advanced(Belief<W> b, const Num& t, Belief<W>& a);
+  std::vector<Entry<W>> raw_, adv_;
   semantics::Engine& e_;
   size_t particles_ = 0;
   uint64_t rng_state_ = 1;

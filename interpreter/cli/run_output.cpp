@@ -57,7 +57,34 @@ void RunPrinter::start(const std::string& main, const std::string& file, const s
   out_.flush();
 }
 
+namespace {
+
+// The JSON of an action event without --watch, written directly when nlohmann's
+// dump() would give exactly these bytes: an integer time and a string of
+// printable ASCII that needs no escape. False: the general path.
+bool plain_action_json(const online::Event& ev, std::string& out) {
+  auto t = ev.t.as_int64();
+  if (!t) return false;
+  const std::string action = ast::show(ev.action);
+  for (char ch : action)
+    if (ch < 0x20 || ch > 0x7e || ch == '"' || ch == '\\') return false;
+  for (char ch : ev.source)
+    if (ch < 0x20 || ch > 0x7e || ch == '"' || ch == '\\') return false;
+  out.clear();
+  fmt::format_to(std::back_inserter(out), R"({{"t":{},"source":"{}","action":"{}"}})", *t, ev.source, action);
+  out += '\n';
+  return true;
+}
+
+}  // namespace
+
 void RunPrinter::event(const online::Event& ev) {
+  if (json_ && !watch_ && ev.source != "end" && ev.source != "choice" && ev.source != "print" &&
+      plain_action_json(ev, line_)) {
+    out_ << line_;
+    done_event(false);
+    return;
+  }
   if (json_) {
     nlohmann::ordered_json j;
     j["t"] = time_json(ev.t);

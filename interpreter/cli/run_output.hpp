@@ -31,6 +31,7 @@ class RunPrinter {
   bool json_, watch_;
   std::ostream& out_;
   bool flush_each_ = false;
+  std::string line_;  // an event's line, reused
   std::chrono::steady_clock::time_point last_flush_ = std::chrono::steady_clock::now();
 };
 
