@@ -6,6 +6,9 @@ file(GLOB_RECURSE PGOLOG_UNIT_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/
 set(PGOLOG_REPL_PURE_SRC display clauses model_change history project_options output)
 list(TRANSFORM PGOLOG_REPL_PURE_SRC PREPEND ${CMAKE_SOURCE_DIR}/interpreter/cli/repl_)
 list(TRANSFORM PGOLOG_REPL_PURE_SRC APPEND .cpp)
+# And the printer of run's events (its JSON lines and when it flushes).
+list(APPEND PGOLOG_REPL_PURE_SRC ${CMAKE_SOURCE_DIR}/interpreter/cli/run_output.cpp
+     ${CMAKE_SOURCE_DIR}/interpreter/cli/json_number.cpp)
 add_executable(unit_tests ${PGOLOG_UNIT_SRC} ${PGOLOG_REPL_PURE_SRC})
 target_link_libraries(unit_tests PRIVATE pgolog_core Catch2::Catch2)
 include(Catch)

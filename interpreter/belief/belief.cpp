@@ -204,8 +204,14 @@ const std::vector<Entry<W>>* Updater<W>::advanced(Belief<W> b, const Num& t, Bel
 template <class W>
 Belief<W> Updater<W>::act(Belief<W> b, T g, const Num& t) {
   auto key = std::make_tuple(static_cast<const void*>(b), g, t);
-  auto it = act_cache_.find(key);
-  if (it != act_cache_.end()) return it->second;
+  Slot* slot = nullptr;
+  if (particles_) {
+    auto it = act_cache_.find(key);
+    if (it != act_cache_.end()) return it->second;
+  } else {
+    slot = &memo_slot(act_memo_, key);
+    if (slot->full && slot->b == b && slot->g == g && slot->t.identical(t)) return slot->r;
+  }
   Belief<W> a;
   const std::vector<Entry<W>>& entries = *advanced(b, t, a);
   std::vector<Entry<W>> out;
@@ -215,17 +221,27 @@ Belief<W> Updater<W>::act(Belief<W> b, T g, const Num& t) {
   for (auto& en : entries) out.push_back(Entry<W>{e_.apply(g, en.s), en.ll, en.w});
   e_.set_belief(saved);
   Belief<W> r = mark(make(std::move(out)), a ? a : b);
-  act_cache_.emplace(key, r);
+  if (slot) *slot = Slot{true, b, g, t, r};
+  else act_cache_.emplace(key, r);
   return r;
 }
 
 template <class W>
 std::optional<Belief<W>> Updater<W>::observe(Belief<W> b, T reply, const Num& t) {
   auto key = std::make_tuple(static_cast<const void*>(b), reply, t);
-  auto it = obs_cache_.find(key);
-  if (it != obs_cache_.end()) {
-    if (!it->second) return std::nullopt;
-    return it->second;
+  Slot* slot = nullptr;
+  if (particles_) {
+    auto it = obs_cache_.find(key);
+    if (it != obs_cache_.end()) {
+      if (!it->second) return std::nullopt;
+      return it->second;
+    }
+  } else {
+    slot = &memo_slot(obs_memo_, key);
+    if (slot->full && slot->b == b && slot->g == reply && slot->t.identical(t)) {
+      if (!slot->r) return std::nullopt;
+      return slot->r;
+    }
   }
   Belief<W> a;
   const std::vector<Entry<W>>& entries = *advanced(b, t, a);
@@ -253,7 +269,8 @@ std::optional<Belief<W>> Updater<W>::observe(Belief<W> b, T reply, const Num& t)
                           std::to_string(particles_) + "); consider more --particles");
   }
   Belief<W> r = mark(make(std::move(out)), a ? a : b);
-  obs_cache_.emplace(key, r);
+  if (slot) *slot = Slot{true, b, reply, t, r};
+  else obs_cache_.emplace(key, r);
   if (!r) return std::nullopt;
   return r;
 }

@@ -115,7 +115,27 @@ class Updater {
       return std::get<0>(a) == std::get<0>(b) && std::get<1>(a) == std::get<1>(b) && std::get<2>(a).identical(std::get<2>(b));
     }
   };
+  // act and observe are memoised on (belief, action, time). With particles
+  // exactly (a resampling draws random numbers, so computing a result again
+  // would not give the same belief); without, in a direct-mapped table
+  // whose later results take the slot of earlier ones: computing a result
+  // again gives the same interned belief, so a lost entry costs only time,
+  // and a long run (whose every update is at a new time) keeps no memo that
+  // grows with it.
   std::unordered_map<std::tuple<const void*, T, Num>, Belief<W>, KeyHash, KeyEq> act_cache_, obs_cache_;
+  struct Slot {
+    bool full = false;
+    const void* b = nullptr;
+    T g = nullptr;
+    Num t;
+    Belief<W> r = nullptr;
+  };
+  static constexpr unsigned kMemoBits = 8;
+  std::vector<Slot> act_memo_, obs_memo_;
+  Slot& memo_slot(std::vector<Slot>& m, const std::tuple<const void*, T, Num>& k) {
+    if (m.empty()) m.resize(size_t(1) << kMemoBits);
+    return m[(KeyHash()(k) * 0x9e3779b97f4a7c15ull) >> (64 - kMemoBits)];
+  }
   std::unordered_map<std::pair<const void*, T>, W, PairHash> bel_cache_;
 };
 

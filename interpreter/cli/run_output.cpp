@@ -161,7 +161,7 @@ void RunPrinter::done_event(bool end) {
     return;
   }
   auto now = std::chrono::steady_clock::now();
-  if (now - last_flush_ >= kFlushInterval) {
+  if (now - last_flush_ >= interval_) {
     out_.flush();
     last_flush_ = now;
   }

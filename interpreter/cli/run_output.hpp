@@ -24,6 +24,7 @@ class RunPrinter {
   void set_flush_each(bool on) { flush_each_ = on; }
   void flush() { out_.flush(); last_flush_ = std::chrono::steady_clock::now(); }
   static constexpr std::chrono::milliseconds kFlushInterval{50};
+  void set_flush_interval(std::chrono::milliseconds ms) { interval_ = ms; }  // for tests
 
  private:
   void done_event(bool end);
@@ -31,6 +32,7 @@ class RunPrinter {
   bool json_, watch_;
   std::ostream& out_;
   bool flush_each_ = false;
+  std::chrono::milliseconds interval_ = kFlushInterval;
   std::string line_;  // an event's line, reused
   std::chrono::steady_clock::time_point last_flush_ = std::chrono::steady_clock::now();
 };

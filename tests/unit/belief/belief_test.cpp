@@ -218,3 +218,41 @@ TEMPLATE_TEST_CASE("belief: entries stay bounded over 100 inspection cycles", "[
     CHECK(sh.bel(b, "neg(fl)") == Approx(1.0));
   }
 }
+
+TEMPLATE_TEST_CASE("belief: act and observe give the same belief when their memo has lost the result",
+                   "[belief]", double, Rational) {
+  // Without particles act and observe are memoised in a direct-mapped table
+  // (256 slots each): results of later keys take the slots of earlier ones,
+  // and a key whose slot was taken is computed again. That must give the
+  // same interned belief, with the hand-computed weights.
+  Ship<TestType> sh;
+  auto first = sh.inspect(sh.b0, 0);
+  CHECK(sh.inspect(sh.b0, 0) == first);  // from the memo
+  // 600 inspections started at other times: 2400 other keys of act and of observe.
+  for (int k = 1; k <= 600; ++k) sh.inspect(sh.b0, 20 * k);
+  auto again = sh.inspect(sh.b0, 0);
+  CHECK(again == first);
+  // One OK: Bel(neg(fl)) = 0.7 / (0.7 + 0.3 * 0.1) = 70/73.
+  if constexpr (std::is_same_v<TestType, Rational>) {
+    CHECK(sh.bel(again, "neg(fl)") == Rational(70, 73));
+  } else {
+    CHECK(sh.bel(again, "neg(fl)") == Approx(70.0 / 73.0).epsilon(1e-15));
+  }
+  // And two OKs after the evictions as after none: 0.7 / (0.7 + 0.3 * 0.01) = 700/703.
+  auto two = sh.inspect(again, 20);
+  if constexpr (std::is_same_v<TestType, Rational>) {
+    CHECK(sh.bel(two, "neg(fl)") == Rational(700, 703));
+  } else {
+    CHECK(sh.bel(two, "neg(fl)") == Approx(700.0 / 703.0).epsilon(1e-15));
+  }
+}
+
+TEST_CASE("belief: with particles the memo is exact (a resampling is not drawn again)", "[belief]") {
+  Ship<double> sh;
+  sh.u.set_particles(1, 7);  // every belief of two configurations is resampled to one
+  auto b = sh.act(sh.b0, "send(a, x)", 1);
+  REQUIRE(b->entries.size() == 1);
+  // The same key gives the belief drawn the first time, however many other keys came between.
+  for (int k = 2; k <= 600; ++k) sh.act(sh.b0, "send(a, x)", k);
+  CHECK(sh.act(sh.b0, "send(a, x)", 1) == b);
+}
