@@ -288,6 +288,7 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
       }
       semantics::Validity before_acc = wide;
       bool before_ok = true;
+      bool reorder = lim.rebuild_order;  // a replay reached a root taken later: the post-order is rebuilt
       for (size_t r = 0; r < nroots; ++r) {
         if (nodes[r].colour) continue;
         if (hit[r]) {
@@ -324,6 +325,10 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
                 if (static_cast<size_t>(j) == before) {
                   reached_fresh[c] = 1;
                   nodes[static_cast<size_t>(j)].colour = 2;
+                } else if (nodes[static_cast<size_t>(j)].colour == 0) {
+                  // A root not taken yet: it is expanded or replayed in its
+                  // turn, after this node is in the post-order.
+                  reorder = true;
                 }
               }
             } else {
@@ -424,6 +429,34 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
           rok[r] = reuse_ok;
           before_acc.intersect(racc[r]);
           before_ok = before_ok && reuse_ok;
+        }
+      }
+      if (reorder) {
+        // The post-order again, from the roots in their order, over every
+        // node's children (every node is below a root).
+        if (stamp.size() < nodes.size()) stamp.resize(nodes.size(), 0);
+        ++stamp_gen;
+        order.clear();
+        for (size_t r = 0; r < nroots; ++r) {
+          if (stamp[r] == stamp_gen) continue;
+          stamp[r] = stamp_gen;
+          dfs.clear();
+          dfs.push_back(static_cast<int>(r) * 4);
+          while (!dfs.empty()) {
+            int g = dfs.back() >> 2, k = dfs.back() & 3;
+            const Node<W>& nd = nodes[static_cast<size_t>(g)];
+            if (nd.kind == Resolution::Step && !nd.cut && k < nd.n) {
+              ++dfs.back();
+              int j = nd.child_idx[k];
+              if (stamp[static_cast<size_t>(j)] != stamp_gen) {
+                stamp[static_cast<size_t>(j)] = stamp_gen;
+                dfs.push_back(j * 4);
+              }
+            } else {
+              order.push_back(g);
+              dfs.pop_back();
+            }
+          }
         }
       }
       if (summaries.on()) {

@@ -196,6 +196,9 @@ struct Limits {
   // once this many young ones exist (then whenever their number doubles);
   // 0 turns collection off. Tests set it small to collect at every step.
   size_t collect_min = 4096;  // small: the live tables then stay in the caches
+  // Tests: rebuild each time point's post-order from its roots, as when a
+  // replay reaches a root not taken yet (projection/summary.hpp).
+  bool rebuild_order = false;
   // Called about every two seconds of a long exact projection with the model
   // time reached, the live configurations and the seconds so far.
   std::function<void(const Num& model_time, uint64_t live, double seconds)> on_progress;

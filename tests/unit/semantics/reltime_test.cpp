@@ -187,6 +187,19 @@ TEST_CASE("reltime: the relative stepper gives the absolute engine's results exa
     CHECK(dr.stats.configurations == da.stats.configurations);
     CHECK(dr.stats.transitions == da.stats.transitions);
     CHECK(dr.stats.merges == da.stats.merges);
+    // The post-order rebuilt from the roots (what a replay that reaches a
+    // root not taken yet makes the driver do) gives the same results.
+    Limits lr = lim;
+    lr.rebuild_order = true;
+    semantics::Engine ero(w.d);
+    PlainStepper rro(ero, true);
+    auto oro = projection::project_exact<Rational>(rro, starts, lr);
+    REQUIRE_FALSE(oro.error);
+    CHECK(oro.final == oa.final);
+    CHECK(oro.blocked == oa.blocked);
+    CHECK(finals_by(w, oro, c.expr) == finals_by(w, oa, c.expr));
+    CHECK(oro.stats.configurations == oa.stats.configurations);
+    CHECK(oro.stats.transitions == oa.stats.transitions);
   }
 }
 
