@@ -9,6 +9,7 @@
 #include <unordered_map>
 
 #include "ast/printer.hpp"
+#include "projection/collection.hpp"
 #include "projection/summary.hpp"
 #include "support/flat_map.hpp"
 
@@ -73,55 +74,6 @@ void add_end(std::vector<EndMass<W>>& v, std::unordered_map<Config, size_t, Conf
   }
 }
 
-// Collection of the terms and states that no configuration uses any more,
-// between time points of an exact projection: the roots are the agenda (the
-// configurations of later time points) and the end states; the time point
-// just finished is gone. Off when the stepper holds terms of its own (closed
-// loop) or threads are on.
-class Collection {
- public:
-  Collection(bool want, size_t min) : min_(std::max<size_t>(min, 1)), threshold_(min_) {
-    if (!want || min == 0 || !ast::gc::open()) return;
-    if (!semantics::state_gc::open()) {
-      ast::gc::close();
-      return;
-    }
-    on_ = true;
-  }
-  ~Collection() {
-    if (!on_) return;
-    ast::gc::close();
-    semantics::state_gc::close();
-  }
-  Collection(const Collection&) = delete;
-  bool on() const { return on_; }
-  Collection& operator=(const Collection&) = delete;
-  // Due when the young generation outgrew the threshold and the live
-  // configurations (which marking visits) are fewer than the young terms.
-  bool due(uint64_t live) const {
-    size_t young = ast::gc::young_count() + semantics::state_gc::young_count();
-    return on_ && young > threshold_ && young > 2 * live;
-  }
-  void mark(const Config& c) {
-    ast::gc::mark(c.prog);
-    semantics::state_gc::mark(c.s);
-  }
-  void mark(State s) { semantics::state_gc::mark(s); }
-  // Frees what was not marked; the next collection waits until the young
-  // generation has doubled (at least min_), so the cost stays linear.
-  size_t sweep(Stepper& st) {
-    st.prune_dead();
-    size_t freed = semantics::state_gc::sweep();
-    freed += ast::gc::sweep();
-    threshold_ = std::max(min_, 2 * (ast::gc::young_count() + semantics::state_gc::young_count()));
-    return freed;
-  }
-
- private:
-  bool on_ = false;
-  size_t min_, threshold_;
-};
-
 // A configuration of the time point being expanded: what propagation needs
 // of its resolution, and nothing else (the end configuration and wake time
 // of a final, blocked or jumping node are kept aside in `ends`).
@@ -152,7 +104,7 @@ struct End {
 }  // namespace
 
 template <class W>
-Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Limits& lim) {
+Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Limits& lim, Collection* shared) {
   auto t0 = std::chrono::steady_clock::now();
   Outcome<W> out;
   // The agenda: the configurations of each later time point, merged. Buckets
@@ -195,7 +147,8 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
   std::vector<End> ends;
   support::FlatIndex<Config, ConfigHash> index;
   std::vector<int> order, stack;
-  Collection gc(st.collectable(), lim.collect_min);
+  Collection own(!shared && st.collectable(), lim.collect_min, st);
+  Collection& gc = shared ? *shared : own;
   // Whole-time-point summaries (projection/summary.hpp): not where step
   // counts are part of the configurations (--max-steps) or the cut and
   // blocked ones are kept for --explain.
@@ -590,7 +543,8 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
     }
     // A last collection, so that what the projection left behind does not
     // become permanent when the scope closes: only the end states survive.
-    if (gc.on()) {
+    // (A shared scope stays open: its owner collects.)
+    if (gc.on() && !shared) {
       nodes.clear();
       index.clear();
       for (auto& e : out.finals) gc.mark(e.s);
@@ -682,8 +636,8 @@ Outcome<W> project_naive(Stepper& st, const std::vector<Start>& starts, const Li
   return out;
 }
 
-template Outcome<double> project_exact<double>(Stepper&, const std::vector<Start>&, const Limits&);
-template Outcome<Rational> project_exact<Rational>(Stepper&, const std::vector<Start>&, const Limits&);
+template Outcome<double> project_exact<double>(Stepper&, const std::vector<Start>&, const Limits&, Collection*);
+template Outcome<Rational> project_exact<Rational>(Stepper&, const std::vector<Start>&, const Limits&, Collection*);
 template Outcome<double> project_naive<double>(Stepper&, const std::vector<Start>&, const Limits&);
 template Outcome<Rational> project_naive<Rational>(Stepper&, const std::vector<Start>&, const Limits&);
 

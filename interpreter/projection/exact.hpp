@@ -65,9 +65,14 @@ struct Start {
   Config c;
 };
 
-// Exact projection with merging.
+class Collection;
+
+// Exact projection with merging. With `shared`, the collection of a caller
+// that projects several times in one scope (exact projection by class);
+// else one of its own.
 template <class W>
-Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Limits& lim);
+Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Limits& lim,
+                         Collection* shared = nullptr);
 
 // Naive enumeration of every run (no merging); same results, exponential cost.
 template <class W>

@@ -1,5 +1,7 @@
 #include "projection/partition.hpp"
 
+#include "projection/collection.hpp"
+
 #include <chrono>
 #include <map>
 
@@ -84,26 +86,26 @@ Report project_exact_by_class(const domain::Domain& d, const std::vector<std::pa
   auto t0 = std::chrono::steady_clock::now();
   std::vector<Sums<W>> parts;
   parts.reserve(classes.size());
-  // Relative time pays where configurations of a class come back at later
-  // times; once two classes have shown that they do not, the rest run absolute.
-  uint64_t hits = 0, misses = 0;
-  size_t done = 0;
+  // One engine, one relative stepper and one collection for every class: the
+  // stepper's caches carry over from class to class (its footprints above
+  // all: a resolution that does not read the fluents telling two classes
+  // apart answers both, docs/architecture.md "Footprints"), and what a class
+  // leaves behind is collected before the next one, as its time points are
+  // within it. Only the sums leave a class.
+  semantics::Engine e(d);
+  PlainStepper st(e, true);
+  Collection gc(st.collectable(), lim.collect_min, st);
   for (auto& members : classes) {
-    // A generation and an engine of its own (as an exact --threads task):
-    // everything the class interned is freed when it ends; only the sums leave.
-    semantics::PrivateGeneration private_generation;
-    semantics::Engine e(d);
-    PlainStepper st(e, done < 2 || hits * 8 >= misses);
-    ++done;
     std::vector<Start> starts;
     starts.reserve(members.size());
     for (size_t i : members) starts.push_back(Start{init[i].first, Config{prog, init[i].second, nullptr, 0}});
-    Outcome<W> o = project_exact<W>(st, starts, lim);
-    hits += st.cache_hits();
-    misses += st.cache_misses();
-    Sums<W> part = query_sums<W>(e, o, qs, nullptr);
-    if (part.error) return failed_report(*part.error);  // the first class's error ends the projection
-    parts.push_back(std::move(part));
+    {
+      Outcome<W> o = project_exact<W>(st, starts, lim, gc.on() ? &gc : nullptr);
+      Sums<W> part = query_sums<W>(e, o, qs, nullptr);
+      if (part.error) return failed_report(*part.error);  // the first class's error ends the projection
+      parts.push_back(std::move(part));
+    }
+    if (gc.due(0)) gc.sweep(st);  // the class's ends are gone: no roots but the stepper's caches
   }
   Report r = report_from_sums<W>(d, parts, qs, exact);
   r.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "ast/printer.hpp"
+#include "support/flat_set.hpp"
 
 #include <cmath>
 
@@ -81,7 +82,138 @@ Resolution PlainStepper::resolve(const Config& c) {
     last_ = &sl->entry;
     return from_cache(sl->entry, c);
   }
+  if (caching && fp_bits_) {
+    if (fp_find(c, fp_entry_)) {
+      ++hits_;
+      ++fp_hits_;
+      // Kept in the plain cache too while that one pays (configurations
+      // that come back: then the next answer costs no reads); where they do
+      // not come back (exact projection by class) it would only be evicted.
+      if (stores_ < 4096 || (hits_ - fp_hits_) * 8 >= misses_ + fp_hits_) {
+        store(key, fp_entry_);
+        last_ = &slot(key).entry;
+      } else {
+        last_ = &fp_entry_;
+      }
+      return from_cache(*last_, c);
+    }
+  }
   return resolve_miss(c, key, caching);
+}
+
+size_t PlainStepper::fp_hash(T prog, uint32_t shape, const std::vector<T>& values) {
+  size_t h = reinterpret_cast<size_t>(prog) * 0x9e3779b97f4a7c15ull ^ shape;
+  for (T v : values) h = (h ^ reinterpret_cast<size_t>(v)) * 0xff51afd7ed558ccdull;
+  return support::fmix64(h);
+}
+
+bool PlainStepper::fp_find(const Config& c, Entry& en) {
+  auto it = fp_shapes_of_.find(c.prog);
+  if (it == fp_shapes_of_.end()) return false;
+  const domain::Domain& d = e_.domain();
+  const Num& now = c.s->start;
+  // A resolution holds within twice the magnitude of the time it was
+  // computed at (Engine::begin_validity): an entry from an earlier time would
+  // hand on a narrower interval than a walk now (and the summaries built on
+  // it would expire sooner), so only entries from times of at least this
+  // magnitude answer; a walk now replaces the others.
+  const Num mag = now.sign() < 0 ? -now : now;
+  for (int k = 0; k < it->second.n; ++k) {
+    const uint32_t sh = it->second.id[k];
+    vals_.clear();
+    for (T key : fp_shapes_[sh]) vals_.push_back(semantics::value_of(d, c.s, key));
+    const FpSlot& fs = fp_[fp_hash(c.prog, sh, vals_) >> (64 - fp_bits_)];
+    if (fs.gen != fp_gen_ || fs.prog != c.prog || fs.shape != sh || fs.values != vals_ || !fs.valid.contains(now) ||
+        mag.compare(fs.mag) > 0)
+      continue;
+    en.valid = fs.valid;
+    en.kind = fs.kind;
+    en.at_prog = fs.at_prog;
+    en.time_c = fs.time_c;
+    en.time_k = fs.time_k;
+    en.n = fs.n;
+    for (int i = 0; i < fs.n; ++i)
+      en.ch[i] = CachedChild{fs.ch[i].p, fs.ch[i].prog, semantics::fluents_with(d, c.s->fl, fs.ch[i].delta),
+                             fs.ch[i].action};
+    return true;
+  }
+  return false;
+}
+
+void PlainStepper::fp_clear() {
+  fp_shapes_of_.clear();
+  fp_shapes_.clear();
+  fp_used_.clear();
+  ++fp_gen_;
+}
+
+void PlainStepper::fp_store(const Config& c, const Entry& en, const semantics::ReadLog& log) {
+  // The keys read, each once, in the order first read; every read must be of
+  // the configuration's own state (not of a child's).
+  keys_.clear();
+  vals_.clear();
+  for (const auto& r : log.reads) {
+    if (r.s != c.s) return;
+    bool seen = false;
+    for (T k : keys_)
+      if (k == r.key) {
+        seen = true;
+        break;
+      }
+    if (seen) continue;
+    if (keys_.size() >= 64) return;  // a walk that reads much: not worth keeping
+    keys_.push_back(r.key);
+    vals_.push_back(r.value);
+  }
+  auto it = fp_shapes_of_.find(c.prog);
+  if (it == fp_shapes_of_.end()) {
+    if (fp_shapes_of_.size() >= (size_t{1} << 16)) fp_clear();
+    it = fp_shapes_of_.emplace(c.prog, Shapes{}).first;
+  }
+  Shapes& shapes = it->second;
+  uint32_t sh = 0;
+  int k = 0;
+  for (; k < shapes.n; ++k)
+    if (fp_shapes_[shapes.id[k]] == keys_) break;
+  if (k < shapes.n) {
+    sh = shapes.id[k];
+  } else {
+    if (shapes.n == kMaxShapes) return;
+    sh = static_cast<uint32_t>(fp_shapes_.size());
+    fp_shapes_.push_back(keys_);
+    shapes.id[shapes.n++] = sh;
+  }
+  // As the plain cache: a small table first, four times as many slots while
+  // more were stored than it holds.
+  if (!fp_bits_ || (fp_bits_ < 16 && fp_stores_ > 2 * fp_.size())) {
+    fp_bits_ = fp_bits_ ? fp_bits_ + 2 : 10;
+    fp_.assign(size_t{1} << fp_bits_, FpSlot{});
+    fp_used_.clear();
+    fp_stores_ = 0;
+    ++fp_gen_;
+  }
+  ++fp_stores_;
+  const size_t at = fp_hash(c.prog, sh, vals_) >> (64 - fp_bits_);
+  FpSlot& fs = fp_[at];
+  if (fs.gen != fp_gen_) fp_used_.push_back(static_cast<uint32_t>(at));
+  fs.prog = c.prog;
+  fs.shape = sh;
+  fs.gen = fp_gen_;
+  fs.values = vals_;
+  fs.valid = en.valid;
+  fs.mag = c.s->start.sign() < 0 ? -c.s->start : c.s->start;
+  fs.kind = en.kind;
+  fs.at_prog = en.at_prog;
+  fs.time_c = en.time_c;
+  fs.time_k = en.time_k;
+  fs.n = en.n;
+  const domain::Domain& d = e_.domain();
+  for (int i = 0; i < en.n; ++i) {
+    fs.ch[i].p = en.ch[i].p;
+    fs.ch[i].prog = en.ch[i].prog;
+    fs.ch[i].action = en.ch[i].action;
+    semantics::fluents_delta(d, c.s->fl, en.ch[i].fl, fs.ch[i].delta);
+  }
 }
 
 Resolution PlainStepper::from_cache(const Entry& en, const Config& c) {
@@ -122,12 +254,25 @@ Resolution PlainStepper::resolve_miss(const Config& c, const Key& key, bool cach
   e_.set_relative(true);
   e_.begin_validity(now);
   if (!caching) e_.depends_on_now();  // nothing is recorded
+  // The fluents the walk reads, for the footprint cache (not with a belief
+  // state: bel(F) reads the belief, which no key holds).
+  const bool footprint = caching && fp_on_ && e_.belief() == nullptr;
   Resolution r;
   semantics::Walk w;
-  try {
-    w = semantics::walk(e_, c.prog, c.s);
-  } catch (semantics::RelativeFallback&) {
-    return resolve_absolute(c);
+  {
+    struct Log {
+      ~Log() { semantics::tl_read_log = nullptr; }
+    } log;
+    if (footprint) {
+      log_.reads.clear();
+      semantics::tl_read_log = &log_;
+    }
+    try {
+      w = semantics::walk(e_, c.prog, c.s);
+    } catch (semantics::RelativeFallback&) {
+      semantics::tl_read_log = nullptr;
+      return resolve_absolute(c);
+    }
   }
   const Num wake_c = w.turn.wake_c;
   from_walk(std::move(w), c, r);
@@ -155,11 +300,14 @@ Resolution PlainStepper::resolve_miss(const Config& c, const Key& key, bool cach
   }
   store(key, en);
   last_ = &slot(key).entry;
+  if (footprint) fp_store(c, en, log_);
   return r;
 }
 
 void PlainStepper::prune_dead() {
-  for (Slot& sl : cache_) {
+  // Only the slots stored in this generation (not the whole table).
+  for (uint32_t at : used_) {
+    const Slot& sl = cache_[at];
     if (sl.gen != cache_gen_) continue;
     ast::gc::mark(sl.key.prog);
     semantics::state_gc::mark(sl.key.fl);
@@ -170,6 +318,21 @@ void PlainStepper::prune_dead() {
       if (sl.entry.ch[i].action) ast::gc::mark(sl.entry.ch[i].action);
     }
   }
+  for (uint32_t at : fp_used_) {
+    const FpSlot& fs = fp_[at];
+    if (fs.gen != fp_gen_) continue;
+    ast::gc::mark(fs.prog);
+    for (T v : fs.values) ast::gc::mark(v);
+    if (fs.at_prog) ast::gc::mark(fs.at_prog);
+    for (int i = 0; i < fs.n; ++i) {
+      ast::gc::mark(fs.ch[i].prog);
+      if (fs.ch[i].action) ast::gc::mark(fs.ch[i].action);
+      for (auto& [k, v] : fs.ch[i].delta) ast::gc::mark(k), ast::gc::mark(v);
+    }
+  }
+  for (auto& [prog, shapes] : fp_shapes_of_) ast::gc::mark(prog);
+  for (auto& keys : fp_shapes_)
+    for (T k : keys) ast::gc::mark(k);
   e_.prune_dead();
 }
 
@@ -180,10 +343,12 @@ void PlainStepper::store(const Key& k, const Entry& en) {
   if (!cache_bits_ || (cache_bits_ < 16 && stores_ > 2 * cache_.size() && hits_ * 4 > misses_)) {
     cache_bits_ = cache_bits_ ? cache_bits_ + 2 : 6;
     cache_.assign(size_t{1} << cache_bits_, Slot{});
+    used_.clear();
     stores_ = 0;
   }
   ++stores_;
   Slot& sl = slot(k);
+  if (sl.gen != cache_gen_) used_.push_back(static_cast<uint32_t>(&sl - cache_.data()));
   sl.key = k;
   sl.gen = cache_gen_;
   sl.entry = en;

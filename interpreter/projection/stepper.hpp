@@ -82,6 +82,9 @@ class Stepper {
   virtual bool collectable() const { return false; }
   // Drops the stepper's cached terms that the collection found dead.
   virtual void prune_dead() {}
+  // About how many terms prune_dead() visits (a collection is due only when
+  // the young terms outnumber them, so that its cost stays linear).
+  virtual size_t gc_roots() const { return 0; }
   // A creation-order key of an aux component, for the deterministic order of
   // configurations (pointers depend on the heap layout).
   virtual uint64_t aux_order(const void* aux) const { return reinterpret_cast<uintptr_t>(aux); }
@@ -130,6 +133,7 @@ class PlainStepper : public Stepper {
   bool collectable() const override { return e_.belief() == nullptr; }
   // The cached resolutions are roots of the collection (the cache is bounded).
   void prune_dead() override;
+  size_t gc_roots() const override { return used_.size() + fp_used_.size(); }
   T absolute(T prog, const Num& now) override { return rel_ ? e_.absolute(prog, now) : prog; }
   bool summarizable() const override { return rel_ && collectable(); }
   // The cache entry the last resolution came from or went into.
@@ -142,6 +146,11 @@ class PlainStepper : public Stepper {
   // Resolutions answered from the cache, and computed (relative mode).
   uint64_t cache_hits() const { return hits_; }
   uint64_t cache_misses() const { return misses_; }
+  // Of the hits, those the footprint cache answered (below).
+  uint64_t footprint_hits() const { return fp_hits_; }
+  // Tests: the footprint cache off (then every answer is the plain cache's
+  // or a walk's).
+  void set_footprints(bool on) { fp_on_ = on; }
 
  private:
 
@@ -170,6 +179,56 @@ class PlainStepper : public Stepper {
   };
   Slot& slot(const Key& k) { return cache_[KeyHash()(k) * 0x9e3779b97f4a7c15ull >> (64 - cache_bits_)]; }
   void store(const Key& k, const Entry& en);
+
+  // The footprint cache (docs/architecture.md, "Footprints"): a resolution
+  // depends on the program, the time and the fluents its walk read (a
+  // fluent it assigns counts as read), not on the rest of the state. It is
+  // kept under (program, the keys read, their values), with each child's
+  // fluents as the change the step made, and answers a configuration whose
+  // state agrees on those keys: the state's other fluents are carried over.
+  // The keys a program's walks read (its shapes: one while its walks read
+  // the same fluents, more where the values read decide which others are
+  // read next), at most kMaxShapes per program.
+  static constexpr int kMaxShapes = 4;
+  struct Shapes {
+    uint32_t id[kMaxShapes];
+    int n = 0;
+  };
+  struct FpChild {
+    Num p;
+    T prog = nullptr;
+    T action = nullptr;
+    std::vector<std::pair<T, T>> delta;  // semantics::fluents_delta of the parent's and child's fluents
+  };
+  struct FpSlot {
+    T prog = nullptr;
+    uint32_t shape = 0;
+    uint64_t gen = 0;
+    std::vector<T> values;  // of the shape's keys, in order
+    semantics::Validity valid;
+    Num mag;  // |the time it was computed at| (used no later: below)
+    Resolution::Kind kind = Resolution::Final;
+    T at_prog = nullptr;
+    Num time_c, time_k;
+    int n = 0;
+    FpChild ch[2];
+  };
+  static size_t fp_hash(T prog, uint32_t shape, const std::vector<T>& values);
+  // The footprint entry that answers c (nullptr: none), its children's
+  // fluents then built into `en`.
+  bool fp_find(const Config& c, Entry& en);
+  void fp_store(const Config& c, const Entry& en, const semantics::ReadLog& log);
+  void fp_clear();
+  std::unordered_map<T, Shapes> fp_shapes_of_;
+  std::vector<std::vector<T>> fp_shapes_;
+  std::vector<FpSlot> fp_;
+  unsigned fp_bits_ = 0;
+  uint64_t fp_gen_ = 1, fp_stores_ = 0, fp_hits_ = 0;
+  bool fp_on_ = true;
+  Entry fp_entry_;  // the last footprint answer (when not kept in the plain cache)
+  std::vector<uint32_t> fp_used_;  // the slots stored in generation fp_gen_
+  semantics::ReadLog log_;
+  std::vector<T> keys_, vals_;  // scratch
   Resolution resolve_plain(const Config& c);
   Resolution resolve_absolute(const Config& c);
   // Kept out of line: the hit path's frame stays small.
@@ -178,6 +237,7 @@ class PlainStepper : public Stepper {
   semantics::Engine& e_;
   bool rel_;
   std::vector<Slot> cache_;
+  std::vector<uint32_t> used_;  // the slots stored in generation cache_gen_
   unsigned cache_bits_ = 0;
   uint64_t cache_gen_ = 1, stores_ = 0;
   uint64_t hits_ = 0, misses_ = 0;

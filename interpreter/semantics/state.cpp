@@ -133,11 +133,61 @@ State make_state(const domain::Domain& d, Num start, std::vector<std::pair<T, T>
   return intern_state(intern_fluents(std::move(out)), start);
 }
 
-T value_of(const domain::Domain& d, State s, T key) {
-  const auto& kv = s->fl->kv;
+namespace {
+T lookup(const domain::Domain& d, Fluents f, T key) {
+  const auto& kv = f->kv;
   auto it = std::lower_bound(kv.begin(), kv.end(), std::pair<T, T>{key, nullptr}, key_less);
   if (it != kv.end() && it->first == key) return it->second;
   return d.default_value(key);
+}
+bool is_default_value(const domain::Domain& d, const std::pair<T, T>& e) {
+  T def = d.default_value(e.first);
+  if (e.second == def) return true;
+  return def->is_num() && e.second->is_num() && def->num == e.second->num;
+}
+}  // namespace
+
+T value_of(const domain::Domain& d, State s, T key) {
+  T v = lookup(d, s->fl, key);
+  if (ReadLog* log = tl_read_log) [[unlikely]]
+    log->reads.push_back({s, key, v});
+  return v;
+}
+
+Fluents fluents_with(const domain::Domain& d, Fluents f, const std::vector<std::pair<T, T>>& delta) {
+  if (delta.empty()) return f;
+  const auto& kv = f->kv;
+  std::vector<std::pair<T, T>> out;
+  out.reserve(kv.size() + delta.size());
+  size_t i = 0, j = 0;
+  while (i < kv.size() || j < delta.size()) {
+    if (j == delta.size() || (i < kv.size() && kv[i].first->id < delta[j].first->id)) {
+      out.push_back(kv[i++]);
+    } else {
+      if (i < kv.size() && kv[i].first == delta[j].first) ++i;  // replaced
+      if (!is_default_value(d, delta[j])) out.push_back(delta[j]);
+      ++j;
+    }
+  }
+  if (out == kv) return f;
+  return intern_fluents(std::move(out));
+}
+
+void fluents_delta(const domain::Domain& d, Fluents from, Fluents to, std::vector<std::pair<T, T>>& out) {
+  out.clear();
+  const auto &a = from->kv, &b = to->kv;
+  size_t i = 0, j = 0;
+  while (i < a.size() || j < b.size()) {
+    if (j == b.size() || (i < a.size() && a[i].first->id < b[j].first->id)) {
+      out.push_back({a[i].first, d.default_value(a[i].first)});  // gone from `to`: its default
+      ++i;
+    } else if (i == a.size() || b[j].first->id < a[i].first->id) {
+      out.push_back(b[j++]);
+    } else {
+      if (a[i].second != b[j].second) out.push_back(b[j]);
+      ++i, ++j;
+    }
+  }
 }
 
 State with_start(State s, Num t) {
@@ -158,11 +208,9 @@ State with_updates(const domain::Domain& d, State s, const std::vector<std::pair
     up[k++] = up[i];
   }
   up.resize(k);
-  auto is_default = [&](const std::pair<T, T>& e) {
-    T def = d.default_value(e.first);
-    if (e.second == def) return true;
-    return def->is_num() && e.second->is_num() && def->num == e.second->num;
-  };
+  if (ReadLog* log = tl_read_log) [[unlikely]]
+    for (auto& u : up) log->reads.push_back({s, u.first, lookup(d, s->fl, u.first)});
+  auto is_default = [&](const std::pair<T, T>& e) { return is_default_value(d, e); };
   const auto& kv = s->fl->kv;
   std::vector<std::pair<T, T>> out;
   out.reserve(kv.size() + up.size());

@@ -44,6 +44,29 @@ State with_start(State s, Num t);
 State state_at(Fluents f, const Num& t);
 // `s` with the given assignments applied simultaneously (later ones win).
 State with_updates(const domain::Domain& d, State s, const std::vector<std::pair<T, T>>& updates);
+// The fluent part `f` with `delta` applied: (key, value) pairs sorted by key
+// id, one per key; a value equal to the key's default removes the key.
+Fluents fluents_with(const domain::Domain& d, Fluents f, const std::vector<std::pair<T, T>>& delta);
+// The entries in which `to` differs from `from`, as such a delta (a key that
+// `to` lacks gets its default).
+void fluents_delta(const domain::Domain& d, Fluents from, Fluents to, std::vector<std::pair<T, T>>& out);
+
+// Recording the fluent reads of a computation (the footprint cache of
+// projection/stepper.cpp): while the calling thread has a log, value_of
+// appends (state, key, value), and with_updates appends each key it assigns
+// with the value it replaces (a write depends on what it overwrites: the
+// same delta applied to a state that differs there would give another
+// result than the assignment).
+struct ReadLog {
+  struct Read {
+    State s;
+    T key;
+    T value;
+  };
+  std::vector<Read> reads;
+};
+inline thread_local ReadLog* tl_read_log = nullptr;
+
 // Live interned states (created minus collected).
 size_t interned_states();
 
