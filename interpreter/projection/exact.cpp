@@ -122,6 +122,148 @@ class Collection {
   size_t min_, threshold_;
 };
 
+// The agenda of exact projection: the configurations of each later time
+// point, merged, taken earliest first. Most programs' times are small exact
+// integers: while every pending time is one, within a window of kMaxRing
+// seconds of the earliest, the buckets sit in a ring indexed by the time
+// (no node allocation, no comparison of numbers). Any other time moves the
+// pending buckets into an ordered map, which takes every time until it is
+// empty again; the two never hold buckets at once, so the order of time
+// points (and which configurations meet in one bucket: times that compare
+// equal) is the map's, as before the ring.
+template <class Bucket>
+class Agenda {
+ public:
+  Agenda() : ring_(kMinRing), occ_(kMinRing / 64, 0) {}
+  bool empty() const { return live_ == 0 && map_.empty(); }
+  // The bucket of time t (created empty).
+  Bucket& at(const Num& t) {
+    int64_t v;
+    if (map_.empty() && t.small_integer(v) && v > -kLimit && v < kLimit) {
+      if (live_ == 0) {
+        base_ = v;
+        head_ = 0;
+      }
+      if (v >= base_) {
+        const uint64_t off = static_cast<uint64_t>(v - base_);
+        if (off >= ring_.size() && off < kMaxRing) grow(off + 1);
+        if (off < ring_.size()) {
+          const size_t i = (head_ + off) & (ring_.size() - 1);
+          if (!(occ_[i >> 6] >> (i & 63) & 1)) {
+            occ_[i >> 6] |= uint64_t{1} << (i & 63);
+            ++live_;
+          }
+          return ring_[i];
+        }
+      }
+    }
+    to_map();
+    auto it = map_.find(t);
+    if (it != map_.end()) return it->second;
+    if (spare_.empty()) return map_.emplace(t, Bucket{}).first->second;
+    Bucket& b = map_.emplace(t, std::move(spare_.back())).first->second;
+    spare_.pop_back();
+    return b;
+  }
+  // The earliest time point's time; its bucket is swapped with `out` (an
+  // empty one, which takes its place for reuse).
+  Num pop(Bucket& out) {
+    if (live_ == 0) {
+      auto first = map_.begin();
+      Num t = first->first;
+      std::swap(out, first->second);
+      spare_.push_back(std::move(first->second));
+      map_.erase(first);
+      return t;
+    }
+    const size_t i = first_slot();
+    base_ += static_cast<int64_t>((i - head_) & (ring_.size() - 1));
+    head_ = i;
+    occ_[i >> 6] &= ~(uint64_t{1} << (i & 63));
+    --live_;
+    std::swap(out, ring_[i]);
+    return Num(base_);
+  }
+  // The earliest pending time (not empty).
+  Num front() const {
+    if (live_ == 0) return map_.begin()->first;
+    return Num(base_ + static_cast<int64_t>((first_slot() - head_) & (ring_.size() - 1)));
+  }
+  // f(bucket) for each pending time point, earliest first.
+  template <class F>
+  void for_each(F&& f) {
+    if (live_ == 0) {
+      for (auto& [t, b] : map_) f(b);
+      return;
+    }
+    const size_t mask = ring_.size() - 1;
+    for (size_t k = 0, seen = 0; seen < live_; ++k) {
+      const size_t i = (head_ + k) & mask;
+      if (occ_[i >> 6] >> (i & 63) & 1) {
+        f(ring_[i]);
+        ++seen;
+      }
+    }
+  }
+  size_t count() const { return live_ + map_.size(); }
+
+ private:
+  static constexpr size_t kMinRing = 64, kMaxRing = size_t{1} << 12;
+  static constexpr int64_t kLimit = int64_t{1} << 62;
+  size_t first_slot() const {
+    // The first occupied slot from head_ on (live_ > 0).
+    const size_t n = ring_.size(), words = n / 64;
+    size_t w = head_ >> 6;
+    uint64_t bits = occ_[w] & (~uint64_t{0} << (head_ & 63));
+    for (size_t k = 0; k <= words; ++k) {
+      if (bits) return (w << 6) + static_cast<size_t>(__builtin_ctzll(bits));
+      w = (w + 1) & (words - 1);
+      bits = occ_[w];
+    }
+    return head_;  // not reached
+  }
+  void grow(uint64_t need) {
+    size_t n = ring_.size();
+    while (n < need) n *= 2;
+    std::vector<Bucket> ring(n);
+    std::vector<uint64_t> occ(n / 64, 0);
+    const size_t mask = ring_.size() - 1;
+    for (size_t k = 0; k < ring_.size(); ++k) {
+      const size_t i = (head_ + k) & mask;
+      std::swap(ring[k], ring_[i]);
+      if (occ_[i >> 6] >> (i & 63) & 1) occ[k >> 6] |= uint64_t{1} << (k & 63);
+    }
+    ring_ = std::move(ring);
+    occ_ = std::move(occ);
+    head_ = 0;
+  }
+  // Moves the ring's buckets into the map.
+  void to_map() {
+    if (live_ == 0) return;
+    const size_t mask = ring_.size() - 1;
+    for (size_t k = 0; live_ > 0; ++k) {
+      const size_t i = (head_ + k) & mask;
+      if (!(occ_[i >> 6] >> (i & 63) & 1)) continue;
+      occ_[i >> 6] &= ~(uint64_t{1} << (i & 63));
+      --live_;
+      Bucket b;
+      if (!spare_.empty()) {
+        b = std::move(spare_.back());
+        spare_.pop_back();
+      }
+      std::swap(b, ring_[i]);
+      map_.emplace(Num(base_ + static_cast<int64_t>(k)), std::move(b));
+    }
+  }
+  std::vector<Bucket> ring_;
+  std::vector<uint64_t> occ_;  // occupied slots of ring_
+  int64_t base_ = 0;           // the time of slot head_ (ring times are in [base_, base_ + size))
+  size_t head_ = 0;
+  size_t live_ = 0;            // occupied slots
+  std::map<Num, Bucket, NumLess> map_;
+  std::vector<Bucket> spare_;  // buckets of finished time points, for reuse
+};
+
 // A configuration of the time point being expanded: what propagation needs
 // of its resolution, and nothing else (the end configuration and wake time
 // of a final, blocked or jumping node are kept aside in `ends`).
@@ -158,16 +300,9 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
   // The agenda: the configurations of each later time point, merged. Buckets
   // of finished time points are kept for reuse (no allocation per time point).
   using Bucket = support::FlatMap<Config, W, ConfigHash>;
-  std::map<Num, Bucket, NumLess> agenda;
-  std::vector<Bucket> spare;
-  auto bucket_at = [&](const Num& t) -> Bucket& {
-    auto it = agenda.find(t);
-    if (it != agenda.end()) return it->second;
-    if (spare.empty()) return agenda.emplace(t, Bucket{}).first->second;
-    Bucket& b = agenda.emplace(t, std::move(spare.back())).first->second;
-    spare.pop_back();
-    return b;
-  };
+  Agenda<Bucket> agenda;
+  Bucket bucket;  // the time point being expanded
+  auto bucket_at = [&](const Num& t) -> Bucket& { return agenda.at(t); };
   std::unordered_map<Config, size_t, ConfigHash> fidx, bidx, sidx;
   out.explained = lim.explain;
   std::unordered_map<uint32_t, size_t> nidx;
@@ -210,6 +345,91 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
   semantics::Validity wide;  // every time a resolution can hold at (they hold within 2|now| + 2)
   wide.lo = Num(-(int64_t{1} << 62));
   wide.hi = Num(int64_t{1} << 62);
+  // The single root's replay: what the replay below and the propagation do
+  // for it (the same configurations, transitions, merges, states interned in
+  // the same order, weights added in the same order).
+  std::vector<W> fw;
+  std::vector<State> fs;
+  std::vector<Config> fe;
+  auto replay_alone = [&](const Summary<W>& sm, const Config& rc, const W& rw, const Num& now) {
+    const size_t nl = sm.nodes.size();
+    fw.assign(nl, W{});
+    fs.assign(nl, nullptr);
+    fe.resize(nl);
+    ++out.stats.configurations;
+    fw[0] += rw;
+    const State rs = rc.s;
+    fs[0] = rs;
+    for (size_t li = 0; li < nl; ++li) {
+      const auto& L = sm.nodes[li];
+      if (L.kind == Resolution::Step) {
+        for (int k = 0; k < L.n; ++k) {
+          const size_t ci = static_cast<size_t>(L.child[k]);
+          ++out.stats.transitions;
+          if (fs[ci]) {
+            ++out.stats.merges;
+            continue;
+          }
+          const auto& C = sm.nodes[ci];
+          fs[ci] = C.fl == rs->fl ? rs : semantics::state_at(C.fl, now);
+          ++out.stats.configurations;
+        }
+      } else if (L.kind == Resolution::Jump) {
+        Num t = L.time_c.is_zero() ? L.time_k : L.time_c == Num(1) ? now + L.time_k : L.time_c * now + L.time_k;
+        fe[li] = Config{L.at_prog, semantics::with_start(fs[li], std::move(t)), nullptr, 0};
+      } else {
+        fe[li] = Config{L.at_prog, fs[li], nullptr, 0};
+      }
+    }
+    ++out.stats.replayed;
+    if (nl + live_agenda > out.stats.peak_configurations) {
+      out.stats.peak_configurations = nl + live_agenda;
+      size_t bytes = bucket.bytes() + index.bytes() + nodes.capacity() * sizeof(Node<W>) +
+                     ends.capacity() * sizeof(End);
+      agenda.for_each([&](Bucket& b) { bytes += b.bytes() + sizeof(Num) + 4 * sizeof(void*); });
+      out.stats.peak_config_bytes = bytes;
+    }
+    for (size_t li = 0; li < nl; ++li) {
+      const W& nw = fw[li];
+      if (support::is_zero(nw)) continue;
+      const auto& L = sm.nodes[li];
+      switch (static_cast<Resolution::Kind>(L.kind)) {
+        case Resolution::Final:
+          out.final += nw;
+          add_end(out.finals, fidx, fe[li], nw);
+          break;
+        case Resolution::Blocked:
+          out.blocked += nw;
+          add_end(out.blockeds, bidx, fe[li], nw);
+          break;
+        case Resolution::Jump: {
+          ++out.stats.transitions;
+          const Config& at = fe[li];
+          if (lim.horizon && *lim.horizon < at.s->start) {
+            out.cut += nw;
+            break;
+          }
+          auto [e, fresh] = bucket_at(at.s->start).emplace(at, nw);
+          if (!fresh) {
+            e->second += nw;
+            ++out.stats.merges;
+          } else {
+            ++live_agenda;
+          }
+          break;
+        }
+        case Resolution::Step:
+          for (int k = 0; k < L.n; ++k) {
+            W& cw = fw[static_cast<size_t>(L.child[k])];
+            if constexpr (std::is_same_v<W, double>) support::add_product(cw, nw, L.p[k]);
+            else support::add_product(cw, nw, weight_from<W>(L.p[k]));
+          }
+          break;
+        case Resolution::Error:
+          break;
+      }
+    }
+  };
   try {
     auto last_report = t0;
     uint64_t tick = 0;
@@ -217,8 +437,9 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
       if (gc.due(live_agenda)) {
         nodes.clear();
         index.clear();
-        for (auto& [t, b] : agenda)
+        agenda.for_each([&](Bucket& b) {
           for (auto& [c, w] : b) gc.mark(c);
+        });
         for (auto& e : out.finals) gc.mark(e.s);
         for (auto& e : out.blockeds) gc.mark(e.s);
         for (auto& e : out.stuck_ends) gc.mark(e.at);
@@ -231,17 +452,26 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
         auto now = std::chrono::steady_clock::now();
         if (now - last_report > std::chrono::seconds(2)) {
           last_report = now;
-          lim.on_progress(agenda.begin()->first, live_agenda, std::chrono::duration<double>(now - t0).count());
+          lim.on_progress(agenda.front(), live_agenda, std::chrono::duration<double>(now - t0).count());
         }
       }
-      auto first = agenda.begin();
-      const Num now = first->first;
-      Bucket bucket = std::move(first->second);
-      agenda.erase(first);
+      const Num now = agenda.pop(bucket);
       live_agenda -= bucket.size();
       if (weigh)
         for (auto& [c, w] : bucket) extra_agenda -= extra(c);
       extra_nodes = 0;
+      if (bucket.size() == 1 && summaries.on() && !weigh && !lim.rebuild_order) {
+        // One root whose summary holds now (the coin loop's every time
+        // point): its replay needs no index (the summary's nodes are
+        // distinct configurations, each reached first through one edge)
+        // and its nodes are already in topological order.
+        auto& [c, w] = bucket.entries()[0];
+        if (const Summary<W>* sm = c.aux ? nullptr : summaries.find(c.prog, c.s->fl, now)) {
+          replay_alone(*sm, c, w, now);
+          bucket.clear();
+          continue;
+        }
+      }
       nodes.clear();
       ends.clear();
       index.clear();
@@ -249,7 +479,7 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
       noted.clear();
       // Roots, in a deterministic order (by program/state ids).
       auto& roots = bucket.entries();
-      std::sort(roots.begin(), roots.end(), [&st](auto& a, auto& b) {
+      if (roots.size() > 1) std::sort(roots.begin(), roots.end(), [&st](auto& a, auto& b) {
         if (a.first.prog->id != b.first.prog->id) return a.first.prog->id < b.first.prog->id;
         if (a.first.s->id != b.first.s->id) return a.first.s->id < b.first.s->id;
         if (a.first.aux != b.first.aux) return st.aux_order(a.first.aux) < st.aux_order(b.first.aux);
@@ -532,7 +762,7 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
         // programs are interned and shared, and not counted here).
         size_t bytes = bucket.bytes() + index.bytes() + nodes.capacity() * sizeof(Node<W>) +
                        ends.capacity() * sizeof(End);
-        for (auto& [t, b] : agenda) bytes += b.bytes() + sizeof(Num) + 4 * sizeof(void*);
+        agenda.for_each([&](Bucket& b) { bytes += b.bytes() + sizeof(Num) + 4 * sizeof(void*); });
         out.stats.peak_config_bytes = bytes;
       }
       // Propagate weights in topological order (reverse post-order).
@@ -586,7 +816,6 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
       for (auto& [i, note] : noted)
         if (!support::is_zero(nodes[static_cast<size_t>(i)].w)) add_note(out.notes, nidx, note, nodes[static_cast<size_t>(i)].w);
       bucket.clear();
-      spare.push_back(std::move(bucket));
     }
     // A last collection, so that what the projection left behind does not
     // become permanent when the scope closes: only the end states survive.

@@ -226,7 +226,7 @@ int Num::sign() const {
   return v > 0 ? 1 : v < 0 ? -1 : 0;
 }
 
-Num operator+(const Num& a, const Num& b) {
+Num Num::add_general(const Num& a, const Num& b) {
   if (a.small() && b.small()) {
     int64_t r;
     if (a.d_ == 1 && b.d_ == 1 && !__builtin_add_overflow(a.n_, b.n_, &r) && r != INT64_MIN) return Num(r);
@@ -262,7 +262,7 @@ Num Num::operator-() const {
   return inexact(-dbl());
 }
 
-int Num::compare(const Num& o) const {
+int Num::compare_general(const Num& o) const {
   if (small() && o.small()) {
     if (d_ == 1 && o.d_ == 1) return n_ < o.n_ ? -1 : n_ > o.n_ ? 1 : 0;
     i128 l = i128(n_) * o.d_, r = i128(o.n_) * d_;
@@ -276,7 +276,7 @@ int Num::compare(const Num& o) const {
   return a < b ? -1 : a > b ? 1 : 0;
 }
 
-bool Num::identical(const Num& o) const {
+bool Num::identical_general(const Num& o) const {
   if (d_ == kBig || o.d_ == kBig) return d_ == o.d_ && (n_ == o.n_ || big().v == o.big().v);
   return n_ == o.n_ && d_ == o.d_;
 }

@@ -85,7 +85,12 @@ class Num {
   bool is_zero() const { return d_ == 0 ? dbl() == 0.0 : n_ == 0 && d_ > 0; }
   int sign() const;
 
-  friend Num operator+(const Num& a, const Num& b);
+  // Two 64-bit integers inline (the times of most programs); the rest out of line.
+  friend Num operator+(const Num& a, const Num& b) {
+    int64_t r;
+    if (a.d_ == 1 && b.d_ == 1 && !__builtin_add_overflow(a.n_, b.n_, &r) && r != INT64_MIN) return Num(r);
+    return add_general(a, b);
+  }
   friend Num operator-(const Num& a, const Num& b);
   friend Num operator*(const Num& a, const Num& b);
   // Division by zero is the caller's to check (see is_zero); it returns inexact inf.
@@ -94,7 +99,10 @@ class Num {
 
   // Three-way numeric comparison, exact when both are exact (no tolerance:
   // for ordering; user-level comparisons go through compare_values).
-  int compare(const Num& o) const;
+  int compare(const Num& o) const {
+    if (d_ == 1 && o.d_ == 1) return n_ < o.n_ ? -1 : n_ > o.n_ ? 1 : 0;
+    return compare_general(o);
+  }
   friend bool operator==(const Num& a, const Num& b) { return a.compare(b) == 0; }
   friend bool operator<(const Num& a, const Num& b) { return a.compare(b) < 0; }
   friend bool operator<=(const Num& a, const Num& b) { return a.compare(b) <= 0; }
@@ -102,7 +110,16 @@ class Num {
   friend bool operator>=(const Num& a, const Num& b) { return a.compare(b) >= 0; }
 
   // Identity for interning: exact values by value, inexact by bit pattern.
-  bool identical(const Num& o) const;
+  bool identical(const Num& o) const {
+    if (d_ != kBig && o.d_ != kBig) return n_ == o.n_ && d_ == o.d_;
+    return identical_general(o);
+  }
+  // The value as an int64_t when it is an exact integer held inline.
+  bool small_integer(int64_t& v) const {
+    if (d_ != 1) return false;
+    v = n_;
+    return true;
+  }
   size_t hash() const;
 
   // Source form: integers "10", terminating decimals "0.95", else "1/3";
@@ -118,6 +135,9 @@ class Num {
   // term node and transition).
   static constexpr int64_t kBig = -1;
   static Num make_big(BigRational&& r);
+  static Num add_general(const Num& a, const Num& b);
+  int compare_general(const Num& o) const;
+  bool identical_general(const Num& o) const;
   const Big& big() const;
   void retain() const;
   void release();
