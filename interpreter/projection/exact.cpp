@@ -348,6 +348,12 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
   // The single root's replay: what the replay below and the propagation do
   // for it (the same configurations, transitions, merges, states interned in
   // the same order, weights added in the same order).
+  struct RootKey {
+    uint64_t prog, s;
+    uint32_t steps, idx;
+  };
+  std::vector<RootKey> sort_keys;
+  std::vector<typename Bucket::Entry> sorted_roots;
   std::vector<W> fw;
   std::vector<State> fs;
   std::vector<Config> fe;
@@ -479,12 +485,31 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
       noted.clear();
       // Roots, in a deterministic order (by program/state ids).
       auto& roots = bucket.entries();
-      if (roots.size() > 1) std::sort(roots.begin(), roots.end(), [&st](auto& a, auto& b) {
-        if (a.first.prog->id != b.first.prog->id) return a.first.prog->id < b.first.prog->id;
-        if (a.first.s->id != b.first.s->id) return a.first.s->id < b.first.s->id;
-        if (a.first.aux != b.first.aux) return st.aux_order(a.first.aux) < st.aux_order(b.first.aux);
-        return a.first.steps < b.first.steps;
-      });
+      bool any_aux = false;
+      for (auto& e : roots) any_aux = any_aux || e.first.aux;
+      if (roots.size() > 1 && any_aux) {
+        std::sort(roots.begin(), roots.end(), [&st](auto& a, auto& b) {
+          if (a.first.prog->id != b.first.prog->id) return a.first.prog->id < b.first.prog->id;
+          if (a.first.s->id != b.first.s->id) return a.first.s->id < b.first.s->id;
+          if (a.first.aux != b.first.aux) return st.aux_order(a.first.aux) < st.aux_order(b.first.aux);
+          return a.first.steps < b.first.steps;
+        });
+      } else if (roots.size() > 1) {
+        // The same order (the roots are distinct, so the keys are), sorted
+        // on keys read once instead of through two pointers per comparison.
+        sort_keys.clear();
+        for (size_t i = 0; i < roots.size(); ++i)
+          sort_keys.push_back(RootKey{roots[i].first.prog->id, roots[i].first.s->id, roots[i].first.steps,
+                                      static_cast<uint32_t>(i)});
+        std::sort(sort_keys.begin(), sort_keys.end(), [](const RootKey& a, const RootKey& b) {
+          if (a.prog != b.prog) return a.prog < b.prog;
+          if (a.s != b.s) return a.s < b.s;
+          return a.steps < b.steps;
+        });
+        sorted_roots.clear();
+        for (auto& k : sort_keys) sorted_roots.push_back(std::move(roots[k.idx]));
+        roots.swap(sorted_roots);
+      }
       auto get = [&](const Config& c) -> int {
         auto [i, fresh] = index.insert(c);
         if (fresh) {

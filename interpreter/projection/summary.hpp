@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "projection/stepper.hpp"
+#include "support/flat_map.hpp"
 
 namespace pg::projection {
 
@@ -50,12 +51,13 @@ class SummaryCache {
   explicit SummaryCache(bool on) : on_(on) {}
   bool on() const { return on_; }
 
-  // The summary of (prog, fl) valid at `now`, or nullptr.
+  // The summary of (prog, fl) valid at `now`, or nullptr (valid until the
+  // next store).
   const Summary<W>* find(T prog, semantics::Fluents fl, const Num& now) {
-    auto it = map_.find(Key{prog, fl});
-    if (it == map_.end() || !it->second.valid.contains(now)) return nullptr;
+    auto* e = map_.find(Key{prog, fl});
+    if (!e || !e->second.valid.contains(now)) return nullptr;
     ++hits_;
-    return &it->second;
+    return &e->second;
   }
   void store(T prog, semantics::Fluents fl, Summary<W>&& s) {
     ++builds_;
@@ -66,7 +68,9 @@ class SummaryCache {
       return;
     }
     if (map_.size() >= kMaxEntries) map_.clear();
-    map_.insert_or_assign(Key{prog, fl}, std::move(s));
+    auto [e, fresh] = map_.emplace(Key{prog, fl}, Summary<W>{});
+    e->second = std::move(s);
+    (void)fresh;
   }
   // The summaries' terms and fluents are roots of a collection.
   void mark() const {
@@ -84,7 +88,9 @@ class SummaryCache {
  private:
   static constexpr size_t kMaxEntries = size_t{1} << 16;
   bool on_;
-  std::unordered_map<Key, Summary<W>, ProgFluentsHash> map_;
+  // Open addressing over the summaries in insertion order (a lookup per
+  // root of every time point).
+  support::FlatMap<Key, Summary<W>, ProgFluentsHash> map_;
   uint64_t hits_ = 0, builds_ = 0;
 };
 

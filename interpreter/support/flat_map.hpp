@@ -99,8 +99,9 @@ class FlatIndex {
  public:
   FlatIndex() : slots_(16, 0) {}
 
-  // The index of k, inserting it when absent; second: inserted.
-  std::pair<int, bool> insert(const K& k) {
+  // The index of k, inserting it when absent; second: inserted. (Inline:
+  // out of line, the key goes through memory on the replay's hot path.)
+  [[gnu::always_inline]] std::pair<int, bool> insert(const K& k) {
     size_t mask = slots_.size() - 1;
     size_t i = support::fmix64(Hash()(k)) & mask;
     for (;; i = (i + 1) & mask) {
