@@ -381,7 +381,8 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
           ++out.stats.configurations;
         }
       } else if (L.kind == Resolution::Jump) {
-        Num t = L.time_c.is_zero() ? L.time_k : L.time_c == Num(1) ? now + L.time_k : L.time_c * now + L.time_k;
+        const auto& J = sm.wakes[static_cast<size_t>(L.child[0])];
+        Num t = J.time_c.is_zero() ? J.time_k : J.time_c == Num(1) ? now + J.time_k : J.time_c * now + J.time_k;
         fe[li] = Config{L.at_prog, semantics::with_start(fs[li], std::move(t)), nullptr, 0};
       } else {
         fe[li] = Config{L.at_prog, fs[li], nullptr, 0};
@@ -590,8 +591,9 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
               nodes[g].end() = static_cast<int>(ends.size());
               const State ls = index.at(g).s;
               if (L.kind == Resolution::Jump) {
-                Num t = L.time_c.is_zero() ? L.time_k : L.time_c == Num(1) ? now + L.time_k : L.time_c * now + L.time_k;
-                ends.push_back(End{Config{L.at_prog, semantics::with_start(ls, std::move(t)), nullptr, 0}, L.time_c});
+                const auto& J = sm.wakes[static_cast<size_t>(L.child[0])];
+                Num t = J.time_c.is_zero() ? J.time_k : J.time_c == Num(1) ? now + J.time_k : J.time_c * now + J.time_k;
+                ends.push_back(End{Config{L.at_prog, semantics::with_start(ls, std::move(t)), nullptr, 0}, J.time_c});
               } else {
                 ends.push_back(End{Config{L.at_prog, ls, nullptr, 0}, Num()});
               }
@@ -772,8 +774,8 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
               const End& en = ends[static_cast<size_t>(nd.end())];
               L.at_prog = en.at.prog;
               if (nd.kind == Resolution::Jump) {
-                L.time_c = en.time_c;
-                L.time_k = en.at.s->start - en.time_c * now;
+                L.child[0] = static_cast<int>(sm.wakes.size());
+                sm.wakes.push_back({en.time_c, en.at.s->start - en.time_c * now});
               }
             }
           }

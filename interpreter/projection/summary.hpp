@@ -27,18 +27,23 @@ namespace pg::projection {
 
 template <class W>
 struct Summary {
+  // 56 bytes in double mode: a time point reads every root's summary, and
+  // the summaries of a large time point do not all stay in the cache.
   struct Local {
     T prog = nullptr;
     semantics::Fluents fl = nullptr;
+    T at_prog = nullptr;  // Final/Blocked/Jump: the program at the end (Jump: after it, already shifted)
+    std::conditional_t<std::is_same_v<W, double>, double, Num> p[2]{};  // Step: as the driver's nodes hold them
+    int child[2] = {-1, -1};  // Step: the children; Jump: child[0] indexes wakes
     uint8_t kind = 0;  // Resolution::Kind
     uint8_t n = 0;     // Step: children
-    int child[2] = {-1, -1};
-    std::conditional_t<std::is_same_v<W, double>, double, Num> p[2]{};  // Step: as the driver's nodes hold them
-    T at_prog = nullptr;  // Jump: the program after the jump (already shifted)
-    Num time_c, time_k;   // Jump: the wake time is time_c * now + time_k
+  };
+  struct Wake {
+    Num time_c, time_k;  // the wake time is time_c * now + time_k
   };
   semantics::Validity valid;
   std::vector<Local> nodes;  // topological order; nodes[0] is the root
+  std::vector<Wake> wakes;   // the jumps' wake times
 };
 
 // The summaries of one projection, keyed by the root's program and fluents.
