@@ -509,7 +509,7 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
         });
         sorted_roots.clear();
         for (auto& k : sort_keys) sorted_roots.push_back(std::move(roots[k.idx]));
-        roots.swap(sorted_roots);
+        std::move(sorted_roots.begin(), sorted_roots.end(), roots.begin());  // (a swap would trade capacities)
       }
       auto get = [&](const Config& c) -> int {
         auto [i, fresh] = index.insert(c);
