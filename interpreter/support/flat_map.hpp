@@ -93,7 +93,9 @@ class FlatMap {
 
 // The keys of a FlatMap<K, int> whose values would be the keys' insertion
 // indices (a time point's configurations, numbered as they are found): the
-// same table without the values.
+// same table without the values. While there are fewer than 2^24 keys a
+// slot also holds 8 more bits of its key's hash, so that a probe past other
+// keys seldom loads them (a large time point's keys are not in the cache).
 template <class K, class Hash, class Eq = std::equal_to<K>>
 class FlatIndex {
  public:
@@ -102,45 +104,61 @@ class FlatIndex {
   // The index of k, inserting it when absent; second: inserted. (Inline:
   // out of line, the key goes through memory on the replay's hot path.)
   [[gnu::always_inline]] std::pair<int, bool> insert(const K& k) {
+    const uint64_t h = support::fmix64(Hash()(k));
+    const uint32_t tag = tag_of(h);
     size_t mask = slots_.size() - 1;
-    size_t i = support::fmix64(Hash()(k)) & mask;
+    size_t i = h & mask;
     for (;; i = (i + 1) & mask) {
       uint32_t e = slots_[i];
       if (e == 0) break;
-      if (Eq()(keys_[e - 1], k)) return {static_cast<int>(e - 1), false};
+      if ((e & ~idx_mask_) == tag && Eq()(keys_[(e & idx_mask_) - 1], k))
+        return {static_cast<int>((e & idx_mask_) - 1), false};
     }
     keys_.push_back(k);
-    slots_[i] = static_cast<uint32_t>(keys_.size());
-    if (keys_.size() * 2 > slots_.size()) rehash(slots_.size() * 2);
+    slots_[i] = tag | static_cast<uint32_t>(keys_.size());
+    if (keys_.size() * 2 > slots_.size() || keys_.size() == kTaggedMax) rehash(slots_.size() * 2);
     return {static_cast<int>(keys_.size() - 1), true};
   }
   // The index of k, or -1.
   int find(const K& k) const {
+    const uint64_t h = support::fmix64(Hash()(k));
+    const uint32_t tag = tag_of(h);
     size_t mask = slots_.size() - 1;
-    for (size_t i = support::fmix64(Hash()(k)) & mask;; i = (i + 1) & mask) {
+    for (size_t i = h & mask;; i = (i + 1) & mask) {
       uint32_t e = slots_[i];
       if (e == 0) return -1;
-      if (Eq()(keys_[e - 1], k)) return static_cast<int>(e - 1);
+      if ((e & ~idx_mask_) == tag && Eq()(keys_[(e & idx_mask_) - 1], k)) return static_cast<int>((e & idx_mask_) - 1);
     }
   }
   const K& at(size_t i) const { return keys_[i]; }
   size_t size() const { return keys_.size(); }
-  void clear() { clear_table(keys_, slots_); }
+  void clear() {
+    clear_table(keys_, slots_);
+    if (idx_mask_ != kTaggedMask) {  // the slots were zeroed or reallocated: tags again
+      idx_mask_ = kTaggedMask;
+    }
+  }
   // Bytes held (for --stats estimates).
   size_t bytes() const { return keys_.capacity() * sizeof(K) + slots_.capacity() * sizeof(uint32_t); }
 
  private:
+  static constexpr uint32_t kTaggedMask = 0x00ffffffu;  // index bits while tagged
+  static constexpr size_t kTaggedMax = kTaggedMask;     // keys at which the tags are dropped
+  uint32_t tag_of(uint64_t h) const { return idx_mask_ == kTaggedMask ? static_cast<uint32_t>(h >> 56) << 24 : 0; }
   void rehash(size_t cap) {
+    if (keys_.size() >= kTaggedMax) idx_mask_ = 0xffffffffu;
     slots_.assign(cap, 0);
     size_t mask = cap - 1;
     for (size_t e = 0; e < keys_.size(); ++e) {
-      size_t i = support::fmix64(Hash()(keys_[e])) & mask;
+      const uint64_t h = support::fmix64(Hash()(keys_[e]));
+      size_t i = h & mask;
       while (slots_[i]) i = (i + 1) & mask;
-      slots_[i] = static_cast<uint32_t>(e + 1);
+      slots_[i] = tag_of(h) | static_cast<uint32_t>(e + 1);
     }
   }
   std::vector<K> keys_;
   std::vector<uint32_t> slots_;
+  uint32_t idx_mask_ = kTaggedMask;
 };
 
 }  // namespace pg::support
