@@ -21,23 +21,29 @@
 #include <vector>
 
 #include "projection/stepper.hpp"
+#include "support/flat_map.hpp"
 
 namespace pg::projection {
 
 template <class W>
 struct Summary {
+  // 56 bytes in double mode: a time point reads every root's summary, and
+  // the summaries of a large time point do not all stay in the cache.
   struct Local {
     T prog = nullptr;
     semantics::Fluents fl = nullptr;
+    T at_prog = nullptr;  // Final/Blocked/Jump: the program at the end (Jump: after it, already shifted)
+    std::conditional_t<std::is_same_v<W, double>, double, Num> p[2]{};  // Step: as the driver's nodes hold them
+    int child[2] = {-1, -1};  // Step: the children; Jump: child[0] indexes wakes
     uint8_t kind = 0;  // Resolution::Kind
     uint8_t n = 0;     // Step: children
-    int child[2] = {-1, -1};
-    std::conditional_t<std::is_same_v<W, double>, double, Num> p[2]{};  // Step: as the driver's nodes hold them
-    T at_prog = nullptr;  // Jump: the program after the jump (already shifted)
-    Num time_c, time_k;   // Jump: the wake time is time_c * now + time_k
+  };
+  struct Wake {
+    Num time_c, time_k;  // the wake time is time_c * now + time_k
   };
   semantics::Validity valid;
   std::vector<Local> nodes;  // topological order; nodes[0] is the root
+  std::vector<Wake> wakes;   // the jumps' wake times
 };
 
 // The summaries of one projection, keyed by the root's program and fluents.
@@ -50,12 +56,13 @@ class SummaryCache {
   explicit SummaryCache(bool on) : on_(on) {}
   bool on() const { return on_; }
 
-  // The summary of (prog, fl) valid at `now`, or nullptr.
+  // The summary of (prog, fl) valid at `now`, or nullptr (valid until the
+  // next store).
   const Summary<W>* find(T prog, semantics::Fluents fl, const Num& now) {
-    auto it = map_.find(Key{prog, fl});
-    if (it == map_.end() || !it->second.valid.contains(now)) return nullptr;
+    auto* e = map_.find(Key{prog, fl});
+    if (!e || !e->second.valid.contains(now)) return nullptr;
     ++hits_;
-    return &it->second;
+    return &e->second;
   }
   void store(T prog, semantics::Fluents fl, Summary<W>&& s) {
     ++builds_;
@@ -66,7 +73,9 @@ class SummaryCache {
       return;
     }
     if (map_.size() >= kMaxEntries) map_.clear();
-    map_.insert_or_assign(Key{prog, fl}, std::move(s));
+    auto [e, fresh] = map_.emplace(Key{prog, fl}, Summary<W>{});
+    e->second = std::move(s);
+    (void)fresh;
   }
   // The summaries' terms and fluents are roots of a collection.
   void mark() const {
@@ -84,7 +93,9 @@ class SummaryCache {
  private:
   static constexpr size_t kMaxEntries = size_t{1} << 16;
   bool on_;
-  std::unordered_map<Key, Summary<W>, ProgFluentsHash> map_;
+  // Open addressing over the summaries in insertion order (a lookup per
+  // root of every time point).
+  support::FlatMap<Key, Summary<W>, ProgFluentsHash> map_;
   uint64_t hits_ = 0, builds_ = 0;
 };
 
