@@ -45,12 +45,16 @@ class Collection {
   }
   void mark(State s) { semantics::state_gc::mark(s); }
   // Frees what was not marked; the next collection waits until the young
-  // generation has doubled (at least min_), so the cost stays linear.
+  // generation has doubled (at least min_, and at least the size of the
+  // intern tables), so the cost stays linear.
   size_t sweep(Stepper& st) {
     st.prune_dead();
     size_t freed = semantics::state_gc::sweep();
     freed += ast::gc::sweep();
-    threshold_ = std::max(min_, 2 * (ast::gc::young_count() + semantics::state_gc::young_count()));
+    // A sweep rebuilds the intern tables (old entries too): it waits for at
+    // least as many young ones as the tables hold.
+    threshold_ = std::max({min_, 2 * (ast::gc::young_count() + semantics::state_gc::young_count()),
+                           semantics::interned_states() + ast::interned_count()});
     return freed;
   }
 

@@ -287,7 +287,7 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
   // Whole-time-point summaries (projection/summary.hpp): not where step
   // counts are part of the configurations (--max-steps) or the cut and
   // blocked ones are kept for --explain.
-  SummaryCache<W> summaries(st.summarizable() && gc.on() && !track_steps && !lim.explain);
+  SummaryCache<W> summaries(st.summarizable() && gc.on() && !track_steps && !lim.explain, st.summary_tally);
   std::vector<const Summary<W>*> hit;        // per root: its summary, if it holds now
   std::vector<int> lg, topo, local_of, dfs;
   std::vector<uint8_t> reached_fresh;

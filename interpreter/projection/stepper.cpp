@@ -340,7 +340,7 @@ void PlainStepper::store(const Key& k, const Entry& en) {
   // 64 slots at first (a stepper may live for a few hundred resolutions:
   // exact projection by class); four times as many while the cache answers
   // at least one resolution in four and more were stored than it holds.
-  if (!cache_bits_ || (cache_bits_ < 16 && stores_ > 2 * cache_.size() && hits_ * 4 > misses_)) {
+  if (!cache_bits_ || (cache_bits_ < 16 && stores_ > 2 * cache_.size() && (hits_ - fp_hits_) * 4 > misses_ + fp_hits_)) {
     cache_bits_ = cache_bits_ ? cache_bits_ + 2 : 6;
     cache_.assign(size_t{1} << cache_bits_, Slot{});
     used_.clear();

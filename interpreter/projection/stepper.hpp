@@ -69,8 +69,17 @@ struct Resolution {
 // notes already): Final, Blocked, Jump to the wake time, Step, or Error.
 Resolution& from_walk(semantics::Walk&& w, const Config& c, Resolution& r);
 
+// How the whole-time-point summaries of a stepper's projections paid
+// (projection/summary.hpp): they are given up once 2048 were built and
+// fewer than one in eight was replayed.
+struct SummaryTally {
+  uint64_t hits = 0, builds = 0;
+  bool given_up() const { return builds > 2048 && hits * 8 < builds; }
+};
+
 class Stepper {
  public:
+  SummaryTally summary_tally;
   virtual ~Stepper() = default;
   // Resolves silent steps of c (semantics::walk) and reports its next move;
   // a mistake in the program is an Error resolution.

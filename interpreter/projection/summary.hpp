@@ -53,7 +53,9 @@ class SummaryCache {
  public:
   using Key = ProgFluents;
 
-  explicit SummaryCache(bool on) : on_(on) {}
+  // `tally` counts across the projections a stepper makes (exact
+  // projection by class): summaries given up in one stay off in the next.
+  SummaryCache(bool on, SummaryTally& tally) : on_(on && !tally.given_up()), t_(tally) {}
   bool on() const { return on_; }
 
   // The summary of (prog, fl) valid at `now`, or nullptr (valid until the
@@ -61,13 +63,13 @@ class SummaryCache {
   const Summary<W>* find(T prog, semantics::Fluents fl, const Num& now) {
     auto* e = map_.find(Key{prog, fl});
     if (!e || !e->second.valid.contains(now)) return nullptr;
-    ++hits_;
+    ++t_.hits;
     return &e->second;
   }
   void store(T prog, semantics::Fluents fl, Summary<W>&& s) {
-    ++builds_;
+    ++t_.builds;
     // A cache that does not pay is given up; a full one starts again.
-    if (builds_ > 2048 && hits_ * 8 < builds_) {
+    if (t_.given_up()) {
       on_ = false;
       map_.clear();
       return;
@@ -87,16 +89,16 @@ class SummaryCache {
       }
     }
   }
-  uint64_t hits() const { return hits_; }
-  uint64_t builds() const { return builds_; }
+  uint64_t hits() const { return t_.hits; }
+  uint64_t builds() const { return t_.builds; }
 
  private:
   static constexpr size_t kMaxEntries = size_t{1} << 16;
   bool on_;
+  SummaryTally& t_;
   // Open addressing over the summaries in insertion order (a lookup per
   // root of every time point).
   support::FlatMap<Key, Summary<W>, ProgFluentsHash> map_;
-  uint64_t hits_ = 0, builds_ = 0;
 };
 
 }  // namespace pg::projection

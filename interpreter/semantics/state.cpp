@@ -103,6 +103,19 @@ Fluents intern_fluents(std::vector<std::pair<T, T>>&& kv) {
                    [&](const FluentsNode* x) { return x->hash == n.hash && x->kv == n.kv; });
 }
 
+// intern_fluents of a copy of kv, made only when no equal fluent part
+// exists (the hit path allocates nothing).
+Fluents intern_fluents_of(const std::vector<std::pair<T, T>>& kv) {
+  size_t h = 0x51ed27;
+  for (auto& [k, v] : kv) h = mix(mix(h, k->id), v->id);
+  h = support::fmix64(h);
+  auto match = [&](const FluentsNode* x) { return x->hash == h && x->kv == kv; };
+  if (const FluentsNode* f = shared().fl.store.set.find(h, match)) return f;
+  if (Shared* pv = tl_private)
+    if (const FluentsNode* f = pv->fl.store.set.find(h, match)) return f;
+  return intern_fluents(std::vector<std::pair<T, T>>(kv));
+}
+
 State intern_state(Fluents f, const Num& start) {
   StateNode n;
   n.start = start;
@@ -157,8 +170,8 @@ T value_of(const domain::Domain& d, State s, T key) {
 Fluents fluents_with(const domain::Domain& d, Fluents f, const std::vector<std::pair<T, T>>& delta) {
   if (delta.empty()) return f;
   const auto& kv = f->kv;
-  std::vector<std::pair<T, T>> out;
-  out.reserve(kv.size() + delta.size());
+  static thread_local std::vector<std::pair<T, T>> out;
+  out.clear();
   size_t i = 0, j = 0;
   while (i < kv.size() || j < delta.size()) {
     if (j == delta.size() || (i < kv.size() && kv[i].first->id < delta[j].first->id)) {
@@ -170,7 +183,7 @@ Fluents fluents_with(const domain::Domain& d, Fluents f, const std::vector<std::
     }
   }
   if (out == kv) return f;
-  return intern_fluents(std::move(out));
+  return intern_fluents_of(out);
 }
 
 void fluents_delta(const domain::Domain& d, Fluents from, Fluents to, std::vector<std::pair<T, T>>& out) {

@@ -1,9 +1,10 @@
 // An open-addressing hash set of pointers for the intern tables: one probe
 // sequence in a flat array, no allocation per element. Elements are never
 // removed. `Hash` gives an element's (cached) hash; `Match(elem, key)` says
-// whether an element is the one looked for. Elements are removed only in
-// bulk, by erase_if (the collector's sweep), which rebuilds the table.
+// whether an element is the one looked for. The collector's sweep removes
+// elements one by one (erase) or in bulk (erase_if, which rebuilds the table).
 #pragma once
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -48,22 +49,58 @@ class FlatSet {
 
   size_t size() const { return size_; }
 
+  // Removes element e with hash h, which must be in the set (backward-shift
+  // deletion: the elements after it in its probe run move up, so that no
+  // tombstone is left and find stays correct).
+  void erase(uint64_t h, P e) {
+    const size_t mask = slots_.size() - 1;
+    size_t i = h & mask;
+    while (slots_[i] != e) i = (i + 1) & mask;
+    for (size_t j = i;;) {
+      j = (j + 1) & mask;
+      if (!slots_[j]) break;
+      const size_t home = hashes_[j] & mask;
+      // The element at j may fill the hole at i unless its home lies
+      // cyclically in (i, j].
+      const bool stays = i <= j ? (i < home && home <= j) : (i < home || home <= j);
+      if (stays) continue;
+      slots_[i] = slots_[j];
+      hashes_[i] = hashes_[j];
+      i = j;
+    }
+    slots_[i] = nullptr;
+    hashes_[i] = 0;
+    --size_;
+  }
+
   // Removes every element for which dead(e) holds and rebuilds the table
   // at a size fitting the survivors (a quarter full, at least 64 slots).
+  // The arrays are reused where their size stays within four times the
+  // fitting one (a sweep after every few thousand new elements would
+  // otherwise reallocate, and the kernel clear, the same memory each time).
   template <class Dead>
   size_t erase_if(Dead&& dead) {
-    std::vector<P> old = std::move(slots_);
-    std::vector<uint64_t> oldh = std::move(hashes_);
-    size_t keep = 0;
-    for (size_t i = 0; i < old.size(); ++i)
-      if (old[i] && !dead(old[i])) old[keep] = old[i], oldh[keep] = oldh[i], ++keep;
+    keep_.clear();
+    keeph_.clear();
+    for (size_t i = 0; i < slots_.size(); ++i)
+      if (slots_[i] && !dead(slots_[i])) keep_.push_back(slots_[i]), keeph_.push_back(hashes_[i]);
+    const size_t keep = keep_.size();
     size_t removed = size_ - keep;
     size_t cap = 64;
     while (cap < keep * 4) cap *= 2;
-    slots_.assign(cap, nullptr);
-    hashes_.assign(cap, 0);
-    for (size_t i = 0; i < keep; ++i) place(oldh[i], old[i]);
+    if (slots_.size() >= cap && slots_.size() <= 4 * cap) {
+      std::fill(slots_.begin(), slots_.end(), nullptr);
+      std::fill(hashes_.begin(), hashes_.end(), 0);
+    } else {
+      slots_.assign(cap, nullptr);
+      hashes_.assign(cap, 0);
+    }
+    for (size_t i = 0; i < keep; ++i) place(keeph_[i], keep_[i]);
     size_ = keep;
+    if (keep_.capacity() > 4 * keep + 1024) {
+      keep_.shrink_to_fit();
+      keeph_.shrink_to_fit();
+    }
     return removed;
   }
 
@@ -91,6 +128,8 @@ class FlatSet {
   }
   std::vector<P> slots_;
   std::vector<uint64_t> hashes_;
+  std::vector<P> keep_;  // erase_if's survivors (kept for reuse)
+  std::vector<uint64_t> keeph_;
   size_t size_ = 0;
 };
 

@@ -46,7 +46,12 @@ struct Generation {
 template <class Node, class Set, class Free>
 size_t sweep_young(Set& set, std::vector<Node*>& young, uint64_t from, Free&& free_node) {
   if (young.empty()) return 0;
-  set.erase_if([&](const Node* n) { return n->id >= from && !n->marked; });
+  size_t dead = 0;
+  for (Node* n : young) dead += !n->marked;
+  // Few dead nodes among many: each leaves the set on its own (a probe
+  // each); else the set is rebuilt from its survivors (a pass over all).
+  const bool one_by_one = dead * 2 < set.size();
+  if (!one_by_one) set.erase_if([&](const Node* n) { return n->id >= from && !n->marked; });
   size_t keep = 0, freed = 0;
   for (Node* n : young) {
     if (n->marked) {
@@ -54,6 +59,7 @@ size_t sweep_young(Set& set, std::vector<Node*>& young, uint64_t from, Free&& fr
       young[keep++] = n;
       continue;
     }
+    if (one_by_one) set.erase(n->hash, n);
     n->id = 0;  // a freed slot is not young (and is never found: it left the set)
     free_node(n);
     ++freed;
