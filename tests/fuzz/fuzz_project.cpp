@@ -1,11 +1,14 @@
 // libFuzzer target: a program that checks cleanly is projected exactly
 // under tight limits (horizon 20, 100 steps, 500 configurations), from its
 // initial situations (at most 500), as pgolog project does: merged, in
-// relative time, through the resolution cache (docs/architecture.md).
+// relative time, through the resolution cache (docs/architecture.md); one
+// that no limit cut is projected again through the summaries and by the
+// absolute engine, and the three must agree.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
 
 #include "check/checker.hpp"
 #include "fuzz_common.hpp"
@@ -56,6 +59,27 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         if (o2.error != o.error || !near(o2.final, o.final) || !near(o2.blocked, o.blocked) || !near(o2.cut, o.cut)) {
           std::fprintf(stderr, "fuzz_project: projections differ: final %.17g/%.17g blocked %.17g/%.17g cut %.17g/%.17g error %d/%d %s\n",
                        o.final, o2.final, o.blocked, o2.blocked, o.cut, o2.cut, o.error, o2.error, o2.error_message.c_str());
+          std::abort();
+        }
+        // And by the absolute engine, which caches no resolution (no
+        // footprints, no summaries): the same masses and the same final
+        // states with the same weights (states are interned in one table,
+        // so equal states are one pointer).
+        semantics::Engine e3(d);
+        projection::PlainStepper st3(e3, /*relative=*/false);
+        auto o3 = projection::project_exact<double>(st3, starts, l2);
+        bool same = o3.error == o2.error && near(o3.final, o2.final) && near(o3.blocked, o2.blocked);
+        if (same && !o2.error) {
+          std::map<semantics::State, double> f2, f3;
+          for (auto& f : o2.finals) f2[f.s] += f.w;
+          for (auto& f : o3.finals) f3[f.s] += f.w;
+          same = f2.size() == f3.size();
+          for (auto& [st_, w] : f2) same = same && f3.count(st_) && near(f3[st_], w);
+        }
+        if (!same) {
+          std::fprintf(stderr, "fuzz_project: relative and absolute projections differ: final %.17g/%.17g blocked %.17g/%.17g finals %zu/%zu error %d/%d %s\n",
+                       o2.final, o3.final, o2.blocked, o3.blocked, o2.finals.size(), o3.finals.size(), o2.error, o3.error,
+                       o3.error_message.c_str());
           std::abort();
         }
       }
