@@ -167,22 +167,31 @@ T value_of(const domain::Domain& d, State s, T key) {
   return v;
 }
 
-Fluents fluents_with(const domain::Domain& d, Fluents f, const std::vector<std::pair<T, T>>& delta) {
-  if (delta.empty()) return f;
-  const auto& kv = f->kv;
-  static thread_local std::vector<std::pair<T, T>> out;
+namespace {
+// The (sorted, default-free) entries kv with the updates up (sorted by key,
+// one per key) applied, into out: an update to the default removes its key.
+void merge_updates(const domain::Domain& d, const std::vector<std::pair<T, T>>& kv,
+                   const std::vector<std::pair<T, T>>& up, std::vector<std::pair<T, T>>& out) {
   out.clear();
+  out.reserve(kv.size() + up.size());
   size_t i = 0, j = 0;
-  while (i < kv.size() || j < delta.size()) {
-    if (j == delta.size() || (i < kv.size() && kv[i].first->id < delta[j].first->id)) {
+  while (i < kv.size() || j < up.size()) {
+    if (j == up.size() || (i < kv.size() && kv[i].first->id < up[j].first->id)) {
       out.push_back(kv[i++]);
     } else {
-      if (i < kv.size() && kv[i].first == delta[j].first) ++i;  // replaced
-      if (!is_default_value(d, delta[j])) out.push_back(delta[j]);
+      if (i < kv.size() && kv[i].first == up[j].first) ++i;  // replaced
+      if (!is_default_value(d, up[j])) out.push_back(up[j]);
       ++j;
     }
   }
-  if (out == kv) return f;
+}
+}  // namespace
+
+Fluents fluents_with(const domain::Domain& d, Fluents f, const std::vector<std::pair<T, T>>& delta) {
+  if (delta.empty()) return f;
+  static thread_local std::vector<std::pair<T, T>> out;
+  merge_updates(d, f->kv, delta, out);
+  if (out == f->kv) return f;
   return intern_fluents_of(out);
 }
 
@@ -223,20 +232,9 @@ State with_updates(const domain::Domain& d, State s, const std::vector<std::pair
   up.resize(k);
   if (ReadLog* log = tl_read_log) [[unlikely]]
     for (auto& u : up) log->reads.push_back({s, u.first, lookup(d, s->fl, u.first)});
-  auto is_default = [&](const std::pair<T, T>& e) { return is_default_value(d, e); };
   const auto& kv = s->fl->kv;
   std::vector<std::pair<T, T>> out;
-  out.reserve(kv.size() + up.size());
-  size_t i = 0, j = 0;
-  while (i < kv.size() || j < up.size()) {
-    if (j == up.size() || (i < kv.size() && kv[i].first->id < up[j].first->id)) {
-      out.push_back(kv[i++]);
-    } else {
-      if (i < kv.size() && kv[i].first == up[j].first) ++i;  // replaced
-      if (!is_default(up[j])) out.push_back(up[j]);
-      ++j;
-    }
-  }
+  merge_updates(d, kv, up, out);
   if (out == kv) return s;
   return intern_state(intern_fluents(std::move(out)), s->start);
 }

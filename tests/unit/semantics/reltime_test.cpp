@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "../support/projection_helpers.hpp"
 #include "../support/test_helpers.hpp"
 #include "projection/exact.hpp"
 #include "projection/stepper.hpp"
@@ -23,23 +24,13 @@ using pg::projection::PlainStepper;
 using pg::projection::Start;
 using pg::support::Num;
 using pg::support::Rational;
+using pgtest::finals_by;
+using pgtest::starts_for;
 using pgtest::term;
 using pgtest::World;
 
 namespace {
 
-std::vector<Start> starts_for(World& w, T prog) {
-  std::vector<Start> st;
-  for (auto& [wt, s] : w.eng().initial_states()) st.push_back(Start{wt, projection::Config{prog, s, nullptr, 0}});
-  return st;
-}
-
-// Final mass by the printed value of expression `expr` in the final states.
-std::map<std::string, Rational> finals_by(World& w, const Outcome<Rational>& o, const char* expr) {
-  std::map<std::string, Rational> m;
-  for (auto& f : o.finals) m[ast::show(w.eng().value(term(expr), f.s))] += f.w;
-  return m;
-}
 
 const char* kDomain = R"pg(
 fluent(heads, number).
