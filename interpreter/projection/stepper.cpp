@@ -109,7 +109,7 @@ size_t PlainStepper::fp_hash(T prog, uint32_t shape, const std::vector<T>& value
 
 bool PlainStepper::fp_find(const Config& c, Entry& en) {
   auto it = fp_shapes_of_.find(c.prog);
-  if (it == fp_shapes_of_.end()) return false;
+  if (it == fp_shapes_of_.end() || !it->second.pays()) return false;
   const domain::Domain& d = e_.domain();
   const Num& now = c.s->start;
   // A resolution holds within twice the magnitude of the time it was
@@ -126,6 +126,7 @@ bool PlainStepper::fp_find(const Config& c, Entry& en) {
     if (fs.gen != fp_gen_ || fs.prog != c.prog || fs.shape != sh || fs.values != vals_ || !fs.valid.contains(now) ||
         mag.compare(fs.mag) > 0)
       continue;
+    ++it->second.hits;
     en.valid = fs.valid;
     en.kind = fs.kind;
     en.at_prog = fs.at_prog;
@@ -171,6 +172,8 @@ void PlainStepper::fp_store(const Config& c, const Entry& en, const semantics::R
     it = fp_shapes_of_.emplace(c.prog, Shapes{}).first;
   }
   Shapes& shapes = it->second;
+  if (!shapes.pays()) return;
+  ++shapes.stores;
   uint32_t sh = 0;
   int k = 0;
   for (; k < shapes.n; ++k)

@@ -202,6 +202,11 @@ class PlainStepper : public Stepper {
   struct Shapes {
     uint32_t id[kMaxShapes];
     int n = 0;
+    // Footprints stored and answered for this program: a program whose
+    // footprints do not pay (fewer than one answer in four after 64 stores:
+    // what it reads differs every time) is left to the plain cache.
+    uint32_t stores = 0, hits = 0;
+    bool pays() const { return stores < 64 || hits * 4 >= stores; }
   };
   struct FpChild {
     Num p;
