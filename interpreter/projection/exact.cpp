@@ -1,5 +1,6 @@
 #include "projection/exact.hpp"
 
+#include <bit>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -216,31 +217,138 @@ class Agenda {
   std::vector<Bucket> spare_;  // buckets of finished time points, for reuse
 };
 
+// A configuration as the exact driver keeps it (in the agenda's buckets, the
+// index and the ends): 16 bytes, the program and the state, when there is no
+// aux component and no step count (every configuration but closed loop's and
+// those under --max-steps); otherwise the state and, tagged by the low bit
+// (programs are aligned), the configuration's number in a side table of
+// whole configurations (Wides) that the structure keeps beside it.
+struct CKey {
+  uintptr_t a;  // the program, or (number in the Wides << 1) | 1
+  State s;
+  bool operator==(const CKey& o) const { return a == o.a && s == o.s; }
+  bool wide() const { return a & 1; }
+};
+struct CKeyHash {
+  size_t operator()(const CKey& k) const {
+    // ConfigHash of (prog, s, nullptr, 0) for a compact key.
+    size_t h = k.a * 0x9e3779b97f4a7c15ull;
+    h ^= reinterpret_cast<size_t>(k.s) + 0x7f4a7c15 + (h << 6) + (h >> 2);
+    h ^= 0x1234567 + (h << 6) + (h >> 2);
+    h ^= (h << 6) + (h >> 2);
+    return h;
+  }
+};
+// The whole configurations behind a structure's wide keys, each once (so
+// that equal configurations have equal keys). Made on the first one.
+class Wides {
+ public:
+  CKey key(const Config& c) {
+    if (!c.aux && c.steps == 0) return CKey{reinterpret_cast<uintptr_t>(c.prog), c.s};
+    if (!t_) t_ = std::make_unique<support::FlatIndex<Config, ConfigHash>>();
+    return CKey{(static_cast<uintptr_t>(t_->insert(c).first) << 1) | 1, c.s};
+  }
+  Config config(const CKey& k) const {
+    if (!k.wide()) return Config{reinterpret_cast<T>(k.a), k.s, nullptr, 0};
+    return t_->at(k.a >> 1);
+  }
+  T prog(const CKey& k) const { return k.wide() ? t_->at(k.a >> 1).prog : reinterpret_cast<T>(k.a); }
+  void clear() {
+    if (t_) t_->clear();
+  }
+  size_t bytes() const { return t_ ? sizeof(*t_) + t_->bytes() : 0; }
+
+ private:
+  std::unique_ptr<support::FlatIndex<Config, ConfigHash>> t_;
+};
+
+// A time point's configurations in the agenda, merged, with their weights.
+template <class W>
+class CBucket {
+ public:
+  using Entry = std::pair<CKey, W>;
+  std::pair<Entry*, bool> emplace(const Config& c, W w) { return map_.emplace(wides_.key(c), std::move(w)); }
+  // A configuration keyed in `src` (another structure's Wides).
+  std::pair<Entry*, bool> emplace(const Wides& src, const CKey& k, W w) {
+    if (!k.wide()) return map_.emplace(k, std::move(w));
+    return map_.emplace(wides_.key(src.config(k)), std::move(w));
+  }
+  Config config(const CKey& k) const { return wides_.config(k); }
+  T prog(const CKey& k) const { return wides_.prog(k); }
+  size_t size() const { return map_.size(); }
+  std::vector<Entry>& entries() { return map_.entries(); }
+  auto begin() { return map_.begin(); }
+  auto end() { return map_.end(); }
+  void clear() {
+    map_.clear();
+    wides_.clear();
+  }
+  size_t bytes() const { return map_.bytes() + wides_.bytes(); }
+
+ private:
+  support::FlatMap<CKey, W, CKeyHash> map_;
+  Wides wides_;
+};
+
 // A configuration of the time point being expanded: what propagation needs
 // of its resolution, and nothing else (the end configuration and wake time
-// of a final, blocked or jumping node are kept aside in `ends`).
+// of a final, blocked or jumping node are kept aside in `ends`, a Step's
+// probabilities in the time point's table of them, Probs).
 // Node i's configuration is entry i of the time point's index (entries are
 // kept in insertion order).
 template <class W>
 struct Node {
-  // Step probabilities as the weight type where that is exact (double mode:
-  // a Num probability becomes a double anyway when it is multiplied in).
-  using P = std::conditional_t<std::is_same_v<W, double>, double, Num>;
   W w{};
-  P p[2];                    // Step: the children's probabilities
   int child_idx[2] = {-1, -1};  // Step: the children; otherwise child_idx[0] is end()
+  // Until the node is expanded: its depth, the STEPs from a root of the time
+  // point (no progress past kMaxInstantSteps); then, for a Step, the number
+  // of its children's probabilities in Probs.
+  uint32_t depth_or_p = 0;
   uint8_t kind = 0;          // Resolution::Kind
   uint8_t n = 0;             // Step: children
   uint8_t colour = 0;        // 0 new, 1 on stack, 2 done
   bool cut = false;          // --max-steps reached before a step
-  uint32_t depth = 0;        // STEPs from a root of the time point (no progress past kMaxInstantSteps)
   // Final/Blocked/Jump, and a Step cut under --explain: index into ends.
   int& end() { return child_idx[0]; }
   int end() const { return child_idx[0]; }
 };
 struct End {
-  Config at;   // Jump: at.s is already at the wake time
+  CKey at;     // (in the index's Wides) Jump: at.s is already at the wake time
   Num time_c;  // Jump, with summaries: the wake time's coefficient of now (Stepper::last_reuse)
+};
+
+// The Step probabilities of a time point's nodes, as the weight type where
+// that is exact (double mode: a Num probability becomes a double anyway when
+// it is multiplied in). Few programs have many different ones: a pair equal
+// (bit for bit) to one of the last two kept is not kept again.
+template <class W>
+class Probs {
+ public:
+  using P = std::conditional_t<std::is_same_v<W, double>, double, Num>;
+  struct Pair {
+    P p[2]{};
+  };
+  uint32_t add(const P& p0, const P& p1) {
+    for (uint32_t r : recent_)
+      if (r < v_.size() && same(v_[r].p[0], p0) && same(v_[r].p[1], p1)) return r;
+    const uint32_t id = static_cast<uint32_t>(v_.size());
+    v_.push_back(Pair{{p0, p1}});
+    recent_[1] = recent_[0];
+    recent_[0] = id;
+    return id;
+  }
+  const Pair& operator[](uint32_t i) const { return v_[i]; }
+  void clear() {
+    v_.clear();
+    recent_[0] = recent_[1] = ~uint32_t{0};
+  }
+  size_t bytes() const { return v_.capacity() * sizeof(Pair); }
+
+ private:
+  static bool same(double a, double b) { return std::bit_cast<uint64_t>(a) == std::bit_cast<uint64_t>(b); }
+  static bool same(const Num& a, const Num& b) { return a.identical(b); }
+  std::vector<Pair> v_;
+  uint32_t recent_[2] = {~uint32_t{0}, ~uint32_t{0}};
 };
 
 }  // namespace
@@ -251,7 +359,7 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
   Outcome<W> out;
   // The agenda: the configurations of each later time point, merged. Buckets
   // of finished time points are kept for reuse (no allocation per time point).
-  using Bucket = support::FlatMap<Config, W, ConfigHash>;
+  using Bucket = CBucket<W>;
   Agenda<Bucket> agenda;
   Bucket bucket;  // the time point being expanded
   auto bucket_at = [&](const Num& t) -> Bucket& { return agenda.at(t); };
@@ -280,7 +388,11 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
   };
   std::vector<Node<W>> nodes;
   std::vector<End> ends;
-  support::FlatIndex<Config, ConfigHash> index;
+  // The time point's configurations, numbered as they are found (their
+  // wide keys' configurations in `wides`, with those of wide ends).
+  support::FlatIndex<CKey, CKeyHash> index;
+  Wides wides;
+  Probs<W> probs;
   std::vector<int> order, stack;
   Collection own(!shared && st.collectable(), lim.collect_min, st);
   Collection& gc = shared ? *shared : own;
@@ -307,6 +419,14 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
   };
   std::vector<RootKey> sort_keys;
   std::vector<typename Bucket::Entry> sorted_roots;
+  // What the live configurations cost the driver (their states and
+  // programs are interned and shared, and not counted here).
+  auto held_bytes = [&]() {
+    size_t bytes = bucket.bytes() + index.bytes() + wides.bytes() + nodes.capacity() * sizeof(Node<W>) +
+                   ends.capacity() * sizeof(End) + probs.bytes();
+    agenda.for_each([&](Bucket& b) { bytes += b.bytes() + sizeof(Num) + 4 * sizeof(void*); });
+    return bytes;
+  };
   std::vector<W> fw;
   std::vector<State> fs;
   std::vector<Config> fe;
@@ -344,10 +464,7 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
     ++out.stats.replayed;
     if (nl + live_agenda > out.stats.peak_configurations) {
       out.stats.peak_configurations = nl + live_agenda;
-      size_t bytes = bucket.bytes() + index.bytes() + nodes.capacity() * sizeof(Node<W>) +
-                     ends.capacity() * sizeof(End);
-      agenda.for_each([&](Bucket& b) { bytes += b.bytes() + sizeof(Num) + 4 * sizeof(void*); });
-      out.stats.peak_config_bytes = bytes;
+      out.stats.peak_config_bytes = held_bytes();
     }
     for (size_t li = 0; li < nl; ++li) {
       const W& nw = fw[li];
@@ -397,8 +514,9 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
       if (gc.due(live_agenda)) {
         nodes.clear();
         index.clear();
+        wides.clear();
         agenda.for_each([&](Bucket& b) {
-          for (auto& [c, w] : b) gc.mark(c);
+          for (auto& [c, w] : b) gc.mark(b.config(c));
         });
         for (auto& e : out.finals) gc.mark(e.s);
         for (auto& e : out.blockeds) gc.mark(e.s);
@@ -418,14 +536,15 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
       const Num now = agenda.pop(bucket);
       live_agenda -= bucket.size();
       if (weigh)
-        for (auto& [c, w] : bucket) extra_agenda -= extra(c);
+        for (auto& [c, w] : bucket) extra_agenda -= extra(bucket.config(c));
       extra_nodes = 0;
       if (bucket.size() == 1 && summaries.on() && !weigh && !lim.rebuild_order) {
         // One root whose summary holds now (the coin loop's every time
         // point): its replay needs no index (the summary's nodes are
         // distinct configurations, each reached first through one edge)
         // and its nodes are already in topological order.
-        auto& [c, w] = bucket.entries()[0];
+        auto& [k, w] = bucket.entries()[0];
+        const Config c = bucket.config(k);
         if (const Summary<W>* sm = c.aux ? nullptr : summaries.find(c.prog, c.s->fl, now)) {
           replay_alone(*sm, c, w, now);
           bucket.clear();
@@ -435,26 +554,31 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
       nodes.clear();
       ends.clear();
       index.clear();
+      wides.clear();
+      probs.clear();
       order.clear();
       noted.clear();
       // Roots, in a deterministic order (by program/state ids).
       auto& roots = bucket.entries();
       bool any_aux = false;
-      for (auto& e : roots) any_aux = any_aux || e.first.aux;
+      for (auto& e : roots) any_aux = any_aux || (e.first.wide() && bucket.config(e.first).aux);
       if (roots.size() > 1 && any_aux) {
-        std::sort(roots.begin(), roots.end(), [&st](auto& a, auto& b) {
-          if (a.first.prog->id != b.first.prog->id) return a.first.prog->id < b.first.prog->id;
-          if (a.first.s->id != b.first.s->id) return a.first.s->id < b.first.s->id;
-          if (a.first.aux != b.first.aux) return st.aux_order(a.first.aux) < st.aux_order(b.first.aux);
-          return a.first.steps < b.first.steps;
+        std::sort(roots.begin(), roots.end(), [&st, &bucket](auto& ea, auto& eb) {
+          const Config a = bucket.config(ea.first), b = bucket.config(eb.first);
+          if (a.prog->id != b.prog->id) return a.prog->id < b.prog->id;
+          if (a.s->id != b.s->id) return a.s->id < b.s->id;
+          if (a.aux != b.aux) return st.aux_order(a.aux) < st.aux_order(b.aux);
+          return a.steps < b.steps;
         });
       } else if (roots.size() > 1) {
         // The same order (the roots are distinct, so the keys are), sorted
         // on keys read once instead of through two pointers per comparison.
         sort_keys.clear();
-        for (size_t i = 0; i < roots.size(); ++i)
-          sort_keys.push_back(RootKey{roots[i].first.prog->id, roots[i].first.s->id, roots[i].first.steps,
+        for (size_t i = 0; i < roots.size(); ++i) {
+          const CKey& k = roots[i].first;
+          sort_keys.push_back(RootKey{bucket.prog(k)->id, k.s->id, k.wide() ? bucket.config(k).steps : 0,
                                       static_cast<uint32_t>(i)});
+        }
         std::sort(sort_keys.begin(), sort_keys.end(), [](const RootKey& a, const RootKey& b) {
           if (a.prog != b.prog) return a.prog < b.prog;
           if (a.s != b.s) return a.s < b.s;
@@ -464,19 +588,19 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
         for (auto& k : sort_keys) sorted_roots.push_back(std::move(roots[k.idx]));
         std::move(sorted_roots.begin(), sorted_roots.end(), roots.begin());  // (a swap would trade capacities)
       }
-      auto get = [&](const Config& c) -> int {
+      auto get = [&](const CKey& c) -> int {
         auto [i, fresh] = index.insert(c);
         if (fresh) {
           nodes.push_back(Node<W>{});
           ++out.stats.configurations;
-          extra_nodes += extra(c);
+          if (weigh) extra_nodes += extra(wides.config(c));
         } else {
           ++out.stats.merges;
         }
         return i;
       };
       for (auto& [c, w] : roots) {
-        int i = get(c);
+        int i = get(c.wide() ? wides.key(bucket.config(c)) : c);
         nodes[static_cast<size_t>(i)].w += w;
       }
       size_t nroots = nodes.size();
@@ -484,8 +608,8 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
       hit.assign(nroots, nullptr);
       if (summaries.on())
         for (size_t r = 0; r < nroots; ++r) {
-          const Config& c = index.at(r);
-          if (!c.aux) hit[r] = summaries.find(c.prog, c.s->fl, now);
+          const CKey& c = index.at(r);
+          if (!c.wide()) hit[r] = summaries.find(reinterpret_cast<T>(c.a), c.s->fl, now);
         }
       // Depth-first expansion; a back edge is a loop that makes no progress in time.
       // With summaries: the interval over which each root's expansion is the
@@ -521,15 +645,15 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
             nodes[g].kind = L.kind;
             if (L.kind == Resolution::Step) {
               nodes[g].n = L.n;
+              nodes[g].depth_or_p = probs.add(L.p[0], L.p[1]);
               for (int k = 0; k < L.n; ++k) {
                 const size_t c = static_cast<size_t>(L.child[k]);
                 const auto& C = sm.nodes[c];
                 const State cs = C.fl == rs->fl ? rs : semantics::state_at(C.fl, now);
                 const size_t before = nodes.size();
-                int j = get(Config{C.prog, cs, nullptr, 0});
+                int j = get(CKey{reinterpret_cast<uintptr_t>(C.prog), cs});
                 ++out.stats.transitions;
                 nodes[g].child_idx[k] = j;
-                nodes[g].p[k] = L.p[k];
                 lg[c] = j;
                 if (static_cast<size_t>(j) == before) {
                   reached_fresh[c] = 1;
@@ -546,9 +670,9 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
               if (L.kind == Resolution::Jump) {
                 const auto& J = sm.wakes[static_cast<size_t>(L.child[0])];
                 Num t = J.time_c.is_zero() ? J.time_k : J.time_c == Num(1) ? now + J.time_k : J.time_c * now + J.time_k;
-                ends.push_back(End{Config{L.at_prog, semantics::with_start(ls, std::move(t)), nullptr, 0}, J.time_c});
+                ends.push_back(End{CKey{reinterpret_cast<uintptr_t>(L.at_prog), semantics::with_start(ls, std::move(t))}, J.time_c});
               } else {
-                ends.push_back(End{Config{L.at_prog, ls, nullptr, 0}, Num()});
+                ends.push_back(End{CKey{reinterpret_cast<uintptr_t>(L.at_prog), ls}, Num()});
               }
             }
             if (lim.max_configs && nodes.size() + live_agenda + extra_nodes + extra_agenda > *lim.max_configs)
@@ -572,7 +696,7 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
           auto& n = nodes[static_cast<size_t>(i)];
           if (n.colour == 0) {
             n.colour = 1;
-            const Config key = index.at(static_cast<size_t>(i));
+            const Config key = wides.config(index.at(static_cast<size_t>(i)));
             Resolution res = st.resolve(key);
             if (res.kind == Resolution::Error) throw std::move(*res.error);
             Num time_c;
@@ -582,22 +706,22 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
             bool cut = res.kind == Resolution::Step && track_steps && steps >= *lim.max_steps;
             nodes[static_cast<size_t>(i)].cut = cut;
             if (res.kind == Resolution::Step && !cut) {
-              const uint32_t depth = nodes[static_cast<size_t>(i)].depth + 1;
+              const uint32_t depth = nodes[static_cast<size_t>(i)].depth_or_p + 1;
               if (!track_steps && depth > semantics::kMaxInstantSteps)
                 throw semantics::no_progress(st.engine(), semantics::NoProgress::TooManySteps,
                                              st.absolute(res.at.prog, now), now);
               for (int k = 0; k < res.n; ++k) {
                 Config c = res.ch[k].c;
                 c.steps = track_steps ? steps + 1 : 0;
-                int j = get(c);
+                int j = get(wides.key(c));
                 nodes[static_cast<size_t>(i)].child_idx[k] = j;
                 ++out.stats.transitions;
                 auto& cn = nodes[static_cast<size_t>(j)];
                 if (cn.colour == 1)  // on the stack: the configuration recurs at this time point
                   throw semantics::no_progress(st.engine(), semantics::NoProgress::Recurs,
-                                               st.absolute(index.at(static_cast<size_t>(j)).prog, now), now);
+                                               st.absolute(wides.prog(index.at(static_cast<size_t>(j))), now), now);
                 if (cn.colour == 0) {
-                  cn.depth = depth;
+                  cn.depth_or_p = depth;
                   stack.push_back(j);
                 } else if (static_cast<size_t>(j) < dfs_start) {
                   joins = true;  // expanded from an earlier root
@@ -608,17 +732,19 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
             nd.kind = static_cast<uint8_t>(res.kind);
             if (res.kind == Resolution::Step) {
               nd.n = static_cast<uint8_t>(res.n);
+              typename Probs<W>::P p[2]{};
               for (int k = 0; k < res.n; ++k) {
-                if constexpr (std::is_same_v<W, double>) nd.p[k] = weight_from<W>(res.ch[k].p);
-                else nd.p[k] = res.ch[k].p;
+                if constexpr (std::is_same_v<W, double>) p[k] = weight_from<W>(res.ch[k].p);
+                else p[k] = res.ch[k].p;
               }
+              nd.depth_or_p = probs.add(p[0], p[1]);
             } else {
               nd.end() = static_cast<int>(ends.size());
-              ends.push_back(End{res.at, std::move(time_c)});
+              ends.push_back(End{wides.key(res.at), std::move(time_c)});
             }
             if (cut && lim.explain) {  // where the run is when --max-steps cuts it
               nd.end() = static_cast<int>(ends.size());
-              ends.push_back(End{res.at, Num()});
+              ends.push_back(End{wides.key(res.at), Num()});
             }
             if (lim.max_configs && nodes.size() + live_agenda + extra_nodes + extra_agenda > *lim.max_configs)
               throw RuntimeError{{}, "more than " + std::to_string(*lim.max_configs) +
@@ -674,8 +800,9 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
         // cache that `hit` points into).
         for (size_t r = 0; r < nroots; ++r) {
           if (hit[r] || !rok[r] || !summaries.on()) continue;  // (a replayed root keeps its summary)
-          const Config& rc = index.at(r);
-          if (rc.aux) continue;
+          const CKey& rk = index.at(r);
+          if (rk.wide()) continue;
+          const Config rc = wides.config(rk);
           // The sub-graph in topological order (reverse post-order).
           if (stamp.size() < nodes.size()) stamp.resize(nodes.size(), 0);
           if (local_of.size() < nodes.size()) local_of.resize(nodes.size(), -1);
@@ -707,25 +834,25 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
           bool ok = true;
           for (size_t li = 0; li < topo.size() && ok; ++li) {
             const size_t g = static_cast<size_t>(topo[li]);
-            const Config& c = index.at(g);
+            const CKey& ck = index.at(g);
             const Node<W>& nd = nodes[g];
-            if (c.aux || !c.s->start.identical(now)) {
+            if (ck.wide() || !ck.s->start.identical(now)) {
               ok = false;
               break;
             }
             auto& L = sm.nodes[li];
-            L.prog = c.prog;
-            L.fl = c.s->fl;
+            L.prog = reinterpret_cast<T>(ck.a);
+            L.fl = ck.s->fl;
             L.kind = nd.kind;
             L.n = nd.n;
             if (nd.kind == Resolution::Step) {
               for (int k = 0; k < nd.n; ++k) {
                 L.child[k] = local_of[static_cast<size_t>(nd.child_idx[k])];
-                L.p[k] = nd.p[k];
+                L.p[k] = probs[nd.depth_or_p].p[k];
               }
             } else {
               const End& en = ends[static_cast<size_t>(nd.end())];
-              L.at_prog = en.at.prog;
+              L.at_prog = wides.prog(en.at);
               if (nd.kind == Resolution::Jump) {
                 L.child[0] = static_cast<int>(sm.wakes.size());
                 sm.wakes.push_back({en.time_c, en.at.s->start - en.time_c * now});
@@ -738,12 +865,7 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
       }
       if (nodes.size() + live_agenda > out.stats.peak_configurations) {
         out.stats.peak_configurations = nodes.size() + live_agenda;
-        // What the live configurations cost the driver (their states and
-        // programs are interned and shared, and not counted here).
-        size_t bytes = bucket.bytes() + index.bytes() + nodes.capacity() * sizeof(Node<W>) +
-                       ends.capacity() * sizeof(End);
-        agenda.for_each([&](Bucket& b) { bytes += b.bytes() + sizeof(Num) + 4 * sizeof(void*); });
-        out.stats.peak_config_bytes = bytes;
+        out.stats.peak_config_bytes = held_bytes();
       }
       // Propagate weights in topological order (reverse post-order).
       for (size_t oi = order.size(); oi-- > 0;) {
@@ -751,43 +873,45 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
         if (support::is_zero(n.w)) continue;
         if (n.cut) {
           out.cut += n.w;
-          if (lim.explain) out.cut_ends.push_back(EndConfig<W>{shown(ends[static_cast<size_t>(n.end())].at), n.w, false, now});
+          if (lim.explain) out.cut_ends.push_back(EndConfig<W>{shown(wides.config(ends[static_cast<size_t>(n.end())].at)), n.w, false, now});
           continue;
         }
         switch (static_cast<Resolution::Kind>(n.kind)) {
           case Resolution::Final:
             out.final += n.w;
-            add_end(out.finals, fidx, ends[static_cast<size_t>(n.end())].at, n.w);
+            add_end(out.finals, fidx, wides.config(ends[static_cast<size_t>(n.end())].at), n.w);
             break;
           case Resolution::Blocked:
             out.blocked += n.w;
-            add_end(out.blockeds, bidx, ends[static_cast<size_t>(n.end())].at, n.w);
-            if (lim.explain) add_stuck(out.stuck_ends, sidx, shown(ends[static_cast<size_t>(n.end())].at), n.w);
+            add_end(out.blockeds, bidx, wides.config(ends[static_cast<size_t>(n.end())].at), n.w);
+            if (lim.explain) add_stuck(out.stuck_ends, sidx, shown(wides.config(ends[static_cast<size_t>(n.end())].at)), n.w);
             break;
           case Resolution::Jump: {
             ++out.stats.transitions;
             const End& en = ends[static_cast<size_t>(n.end())];
             if (lim.horizon && *lim.horizon < en.at.s->start) {
               out.cut += n.w;
-              if (lim.explain) out.cut_ends.push_back(EndConfig<W>{shown(en.at), n.w, true, now});
+              if (lim.explain) out.cut_ends.push_back(EndConfig<W>{shown(wides.config(en.at)), n.w, true, now});
               break;
             }
-            auto [e, fresh] = bucket_at(en.at.s->start).emplace(en.at, n.w);
+            auto [e, fresh] = bucket_at(en.at.s->start).emplace(wides, en.at, n.w);
             if (!fresh) {
               e->second += n.w;
               ++out.stats.merges;
             } else {
               ++live_agenda;
-              extra_agenda += extra(en.at);
+              if (weigh) extra_agenda += extra(wides.config(en.at));
             }
             break;
           }
-          case Resolution::Step:
+          case Resolution::Step: {
+            const auto& pr = probs[n.depth_or_p];
             for (int k = 0; k < n.n; ++k) {
               auto& cn = nodes[static_cast<size_t>(n.child_idx[k])];
-              if constexpr (std::is_same_v<W, double>) support::add_product(cn.w, n.w, n.p[k]);
-              else support::add_product(cn.w, n.w, weight_from<W>(n.p[k]));
+              if constexpr (std::is_same_v<W, double>) support::add_product(cn.w, n.w, pr.p[k]);
+              else support::add_product(cn.w, n.w, weight_from<W>(pr.p[k]));
             }
+          }
             break;
           case Resolution::Error:  // thrown when resolved
             break;
@@ -803,6 +927,7 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
     if (gc.on() && !shared) {
       nodes.clear();
       index.clear();
+      wides.clear();
       for (auto& e : out.finals) gc.mark(e.s);
       for (auto& e : out.blockeds) gc.mark(e.s);
       for (auto& e : out.stuck_ends) gc.mark(e.at);

@@ -36,7 +36,7 @@ class FlatMap {
  public:
   using Entry = std::pair<K, V>;
 
-  FlatMap() : slots_(16, 0) {}
+  FlatMap() : slots_(8, 0) {}
 
   // The entry for k, inserting (k, v) when absent; second: inserted.
   std::pair<Entry*, bool> emplace(const K& k, V v) {
@@ -99,7 +99,7 @@ class FlatMap {
 template <class K, class Hash, class Eq = std::equal_to<K>>
 class FlatIndex {
  public:
-  FlatIndex() : slots_(16, 0) {}
+  FlatIndex() : slots_(8, 0) {}
 
   // The index of k, inserting it when absent; second: inserted. (Inline:
   // out of line, the key goes through memory on the replay's hot path.)
