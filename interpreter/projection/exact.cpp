@@ -124,7 +124,7 @@ class Agenda {
     if (live_ == 0) {
       auto first = map_.begin();
       Num t = first->first;
-      std::swap(out, first->second);
+      out.swap(first->second);
       spare_.push_back(std::move(first->second));
       map_.erase(first);
       return t;
@@ -134,7 +134,7 @@ class Agenda {
     head_ = i;
     occ_[i >> 6] &= ~(uint64_t{1} << (i & 63));
     --live_;
-    std::swap(out, ring_[i]);
+    out.swap(ring_[i]);
     return Num(base_);
   }
   // The earliest pending time (not empty).
@@ -183,7 +183,7 @@ class Agenda {
     const size_t mask = ring_.size() - 1;
     for (size_t k = 0; k < ring_.size(); ++k) {
       const size_t i = (head_ + k) & mask;
-      std::swap(ring[k], ring_[i]);
+      ring[k].swap(ring_[i]);
       if (occ_[i >> 6] >> (i & 63) & 1) occ[k >> 6] |= uint64_t{1} << (k & 63);
     }
     ring_ = std::move(ring);
@@ -204,7 +204,7 @@ class Agenda {
         b = std::move(spare_.back());
         spare_.pop_back();
       }
-      std::swap(b, ring_[i]);
+      b.swap(ring_[i]);
       map_.emplace(Num(base_ + static_cast<int64_t>(k)), std::move(b));
     }
   }
@@ -257,6 +257,7 @@ class Wides {
     if (t_) t_->clear();
   }
   size_t bytes() const { return t_ ? sizeof(*t_) + t_->bytes() : 0; }
+  void swap(Wides& o) noexcept { t_.swap(o.t_); }
 
  private:
   std::unique_ptr<support::FlatIndex<Config, ConfigHash>> t_;
@@ -268,6 +269,7 @@ class CBucket {
  public:
   using Entry = std::pair<CKey, W>;
   std::pair<Entry*, bool> emplace(const Config& c, W w) { return map_.emplace(wides_.key(c), std::move(w)); }
+  std::pair<Entry*, bool> emplace_compact(const CKey& k, W w) { return map_.emplace(k, std::move(w)); }
   // A configuration keyed in `src` (another structure's Wides).
   std::pair<Entry*, bool> emplace(const Wides& src, const CKey& k, W w) {
     if (!k.wide()) return map_.emplace(k, std::move(w));
@@ -282,6 +284,10 @@ class CBucket {
   void clear() {
     map_.clear();
     wides_.clear();
+  }
+  void swap(CBucket& o) noexcept {
+    map_.swap(o.map_);
+    wides_.swap(o.wides_);
   }
   size_t bytes() const { return map_.bytes() + wides_.bytes(); }
 
@@ -429,7 +435,7 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
   };
   std::vector<W> fw;
   std::vector<State> fs;
-  std::vector<Config> fe;
+  std::vector<CKey> fe;  // (compact: a summary's configurations have no aux, no steps)
   auto replay_alone = [&](const Summary<W>& sm, const Config& rc, const W& rw, const Num& now) {
     const size_t nl = sm.nodes.size();
     fw.assign(nl, W{});
@@ -456,9 +462,9 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
       } else if (L.kind == Resolution::Jump) {
         const auto& J = sm.wakes[static_cast<size_t>(L.child[0])];
         Num t = J.time_c.is_zero() ? J.time_k : J.time_c == Num(1) ? now + J.time_k : J.time_c * now + J.time_k;
-        fe[li] = Config{L.at_prog, semantics::with_start(fs[li], std::move(t)), nullptr, 0};
+        fe[li] = CKey{reinterpret_cast<uintptr_t>(L.at_prog), semantics::with_start(fs[li], std::move(t))};
       } else {
-        fe[li] = Config{L.at_prog, fs[li], nullptr, 0};
+        fe[li] = CKey{reinterpret_cast<uintptr_t>(L.at_prog), fs[li]};
       }
     }
     ++out.stats.replayed;
@@ -473,20 +479,20 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
       switch (static_cast<Resolution::Kind>(L.kind)) {
         case Resolution::Final:
           out.final += nw;
-          add_end(out.finals, fidx, fe[li], nw);
+          add_end(out.finals, fidx, Config{reinterpret_cast<T>(fe[li].a), fe[li].s, nullptr, 0}, nw);
           break;
         case Resolution::Blocked:
           out.blocked += nw;
-          add_end(out.blockeds, bidx, fe[li], nw);
+          add_end(out.blockeds, bidx, Config{reinterpret_cast<T>(fe[li].a), fe[li].s, nullptr, 0}, nw);
           break;
         case Resolution::Jump: {
           ++out.stats.transitions;
-          const Config& at = fe[li];
+          const CKey& at = fe[li];
           if (lim.horizon && *lim.horizon < at.s->start) {
             out.cut += nw;
             break;
           }
-          auto [e, fresh] = bucket_at(at.s->start).emplace(at, nw);
+          auto [e, fresh] = bucket_at(at.s->start).emplace_compact(at, nw);
           if (!fresh) {
             e->second += nw;
             ++out.stats.merges;

@@ -73,6 +73,10 @@ class FlatMap {
   typename std::vector<Entry>::const_iterator begin() const { return entries_.begin(); }
   typename std::vector<Entry>::const_iterator end() const { return entries_.end(); }
   std::vector<Entry>& entries() { return entries_; }
+  void swap(FlatMap& o) noexcept {
+    entries_.swap(o.entries_);
+    slots_.swap(o.slots_);
+  }
   // Bytes held (for --stats estimates).
   size_t bytes() const { return entries_.capacity() * sizeof(Entry) + slots_.capacity() * sizeof(uint32_t); }
 
