@@ -243,6 +243,11 @@ struct CKeyHash {
 // that equal configurations have equal keys). Made on the first one.
 class Wides {
  public:
+  using Key = CKey;
+  using Hash = CKeyHash;
+  static CKey make(T prog, State s) { return CKey{reinterpret_cast<uintptr_t>(prog), s}; }
+  static bool is_wide(const CKey& k) { return k.wide(); }
+  static T compact_prog(const CKey& k) { return reinterpret_cast<T>(k.a); }
   CKey key(const Config& c) {
     if (!c.aux && c.steps == 0) return CKey{reinterpret_cast<uintptr_t>(c.prog), c.s};
     if (!t_) t_ = std::make_unique<support::FlatIndex<Config, ConfigHash>>();
@@ -263,20 +268,38 @@ class Wides {
   std::unique_ptr<support::FlatIndex<Config, ConfigHash>> t_;
 };
 
+// The same interface for whole configurations as keys (where the first
+// configurations are wide already: closed loop, --max-steps).
+class NoWides {
+ public:
+  using Key = Config;
+  using Hash = ConfigHash;
+  static Config make(T prog, State s) { return Config{prog, s, nullptr, 0}; }
+  static bool is_wide(const Config& k) { return k.aux || k.steps; }
+  static T compact_prog(const Config& k) { return k.prog; }
+  const Config& key(const Config& c) const { return c; }
+  const Config& config(const Config& k) const { return k; }
+  T prog(const Config& k) const { return k.prog; }
+  void clear() {}
+  size_t bytes() const { return 0; }
+  void swap(NoWides&) noexcept {}
+};
+
 // A time point's configurations in the agenda, merged, with their weights.
-template <class W>
+template <class W, class Wd>
 class CBucket {
  public:
-  using Entry = std::pair<CKey, W>;
+  using Key = typename Wd::Key;
+  using Entry = std::pair<Key, W>;
   std::pair<Entry*, bool> emplace(const Config& c, W w) { return map_.emplace(wides_.key(c), std::move(w)); }
-  std::pair<Entry*, bool> emplace_compact(const CKey& k, W w) { return map_.emplace(k, std::move(w)); }
+  std::pair<Entry*, bool> emplace_compact(const Key& k, W w) { return map_.emplace(k, std::move(w)); }
   // A configuration keyed in `src` (another structure's Wides).
-  std::pair<Entry*, bool> emplace(const Wides& src, const CKey& k, W w) {
-    if (!k.wide()) return map_.emplace(k, std::move(w));
+  std::pair<Entry*, bool> emplace(const Wd& src, const Key& k, W w) {
+    if (!Wd::is_wide(k)) return map_.emplace(k, std::move(w));
     return map_.emplace(wides_.key(src.config(k)), std::move(w));
   }
-  Config config(const CKey& k) const { return wides_.config(k); }
-  T prog(const CKey& k) const { return wides_.prog(k); }
+  Config config(const Key& k) const { return wides_.config(k); }
+  T prog(const Key& k) const { return wides_.prog(k); }
   size_t size() const { return map_.size(); }
   std::vector<Entry>& entries() { return map_.entries(); }
   auto begin() { return map_.begin(); }
@@ -292,8 +315,8 @@ class CBucket {
   size_t bytes() const { return map_.bytes() + wides_.bytes(); }
 
  private:
-  support::FlatMap<CKey, W, CKeyHash> map_;
-  Wides wides_;
+  support::FlatMap<Key, W, typename Wd::Hash> map_;
+  Wd wides_;
 };
 
 // A configuration of the time point being expanded: what propagation needs
@@ -318,8 +341,9 @@ struct Node {
   int& end() { return child_idx[0]; }
   int end() const { return child_idx[0]; }
 };
+template <class K>
 struct End {
-  CKey at;     // (in the index's Wides) Jump: at.s is already at the wake time
+  K at;        // (in the index's Wides) Jump: at.s is already at the wake time
   Num time_c;  // Jump, with summaries: the wake time's coefficient of now (Stepper::last_reuse)
 };
 
@@ -359,13 +383,15 @@ class Probs {
 
 }  // namespace
 
-template <class W>
-Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Limits& lim, Collection* shared) {
+template <class W, class Wd>
+Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limits& lim, Collection* shared) {
+  using Key = typename Wd::Key;
+  using End = projection::End<Key>;
   auto t0 = std::chrono::steady_clock::now();
   Outcome<W> out;
   // The agenda: the configurations of each later time point, merged. Buckets
   // of finished time points are kept for reuse (no allocation per time point).
-  using Bucket = CBucket<W>;
+  using Bucket = CBucket<W, Wd>;
   Agenda<Bucket> agenda;
   Bucket bucket;  // the time point being expanded
   auto bucket_at = [&](const Num& t) -> Bucket& { return agenda.at(t); };
@@ -396,8 +422,8 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
   std::vector<End> ends;
   // The time point's configurations, numbered as they are found (their
   // wide keys' configurations in `wides`, with those of wide ends).
-  support::FlatIndex<CKey, CKeyHash> index;
-  Wides wides;
+  support::FlatIndex<Key, typename Wd::Hash> index;
+  Wd wides;
   Probs<W> probs;
   std::vector<int> order, stack;
   Collection own(!shared && st.collectable(), lim.collect_min, st);
@@ -435,7 +461,7 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
   };
   std::vector<W> fw;
   std::vector<State> fs;
-  std::vector<CKey> fe;  // (compact: a summary's configurations have no aux, no steps)
+  std::vector<Key> fe;  // (compact: a summary's configurations have no aux, no steps)
   auto replay_alone = [&](const Summary<W>& sm, const Config& rc, const W& rw, const Num& now) {
     const size_t nl = sm.nodes.size();
     fw.assign(nl, W{});
@@ -462,9 +488,9 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
       } else if (L.kind == Resolution::Jump) {
         const auto& J = sm.wakes[static_cast<size_t>(L.child[0])];
         Num t = J.time_c.is_zero() ? J.time_k : J.time_c == Num(1) ? now + J.time_k : J.time_c * now + J.time_k;
-        fe[li] = CKey{reinterpret_cast<uintptr_t>(L.at_prog), semantics::with_start(fs[li], std::move(t))};
+        fe[li] = Wd::make(L.at_prog, semantics::with_start(fs[li], std::move(t)));
       } else {
-        fe[li] = CKey{reinterpret_cast<uintptr_t>(L.at_prog), fs[li]};
+        fe[li] = Wd::make(L.at_prog, fs[li]);
       }
     }
     ++out.stats.replayed;
@@ -479,15 +505,15 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
       switch (static_cast<Resolution::Kind>(L.kind)) {
         case Resolution::Final:
           out.final += nw;
-          add_end(out.finals, fidx, Config{reinterpret_cast<T>(fe[li].a), fe[li].s, nullptr, 0}, nw);
+          add_end(out.finals, fidx, Config{Wd::compact_prog(fe[li]), fe[li].s, nullptr, 0}, nw);
           break;
         case Resolution::Blocked:
           out.blocked += nw;
-          add_end(out.blockeds, bidx, Config{reinterpret_cast<T>(fe[li].a), fe[li].s, nullptr, 0}, nw);
+          add_end(out.blockeds, bidx, Config{Wd::compact_prog(fe[li]), fe[li].s, nullptr, 0}, nw);
           break;
         case Resolution::Jump: {
           ++out.stats.transitions;
-          const CKey& at = fe[li];
+          const Key& at = fe[li];
           if (lim.horizon && *lim.horizon < at.s->start) {
             out.cut += nw;
             break;
@@ -567,7 +593,7 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
       // Roots, in a deterministic order (by program/state ids).
       auto& roots = bucket.entries();
       bool any_aux = false;
-      for (auto& e : roots) any_aux = any_aux || (e.first.wide() && bucket.config(e.first).aux);
+      for (auto& e : roots) any_aux = any_aux || (Wd::is_wide(e.first) && bucket.config(e.first).aux);
       if (roots.size() > 1 && any_aux) {
         std::sort(roots.begin(), roots.end(), [&st, &bucket](auto& ea, auto& eb) {
           const Config a = bucket.config(ea.first), b = bucket.config(eb.first);
@@ -581,8 +607,8 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
         // on keys read once instead of through two pointers per comparison.
         sort_keys.clear();
         for (size_t i = 0; i < roots.size(); ++i) {
-          const CKey& k = roots[i].first;
-          sort_keys.push_back(RootKey{bucket.prog(k)->id, k.s->id, k.wide() ? bucket.config(k).steps : 0,
+          const Key& k = roots[i].first;
+          sort_keys.push_back(RootKey{bucket.prog(k)->id, k.s->id, Wd::is_wide(k) ? bucket.config(k).steps : 0,
                                       static_cast<uint32_t>(i)});
         }
         std::sort(sort_keys.begin(), sort_keys.end(), [](const RootKey& a, const RootKey& b) {
@@ -594,7 +620,7 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
         for (auto& k : sort_keys) sorted_roots.push_back(std::move(roots[k.idx]));
         std::move(sorted_roots.begin(), sorted_roots.end(), roots.begin());  // (a swap would trade capacities)
       }
-      auto get = [&](const CKey& c) -> int {
+      auto get = [&](const Key& c) -> int {
         auto [i, fresh] = index.insert(c);
         if (fresh) {
           nodes.push_back(Node<W>{});
@@ -606,7 +632,7 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
         return i;
       };
       for (auto& [c, w] : roots) {
-        int i = get(c.wide() ? wides.key(bucket.config(c)) : c);
+        int i = get(Wd::is_wide(c) ? wides.key(bucket.config(c)) : c);
         nodes[static_cast<size_t>(i)].w += w;
       }
       size_t nroots = nodes.size();
@@ -614,8 +640,8 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
       hit.assign(nroots, nullptr);
       if (summaries.on())
         for (size_t r = 0; r < nroots; ++r) {
-          const CKey& c = index.at(r);
-          if (!c.wide()) hit[r] = summaries.find(reinterpret_cast<T>(c.a), c.s->fl, now);
+          const Key& c = index.at(r);
+          if (!Wd::is_wide(c)) hit[r] = summaries.find(Wd::compact_prog(c), c.s->fl, now);
         }
       // Depth-first expansion; a back edge is a loop that makes no progress in time.
       // With summaries: the interval over which each root's expansion is the
@@ -657,7 +683,7 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
                 const auto& C = sm.nodes[c];
                 const State cs = C.fl == rs->fl ? rs : semantics::state_at(C.fl, now);
                 const size_t before = nodes.size();
-                int j = get(CKey{reinterpret_cast<uintptr_t>(C.prog), cs});
+                int j = get(Wd::make(C.prog, cs));
                 ++out.stats.transitions;
                 nodes[g].child_idx[k] = j;
                 lg[c] = j;
@@ -676,9 +702,9 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
               if (L.kind == Resolution::Jump) {
                 const auto& J = sm.wakes[static_cast<size_t>(L.child[0])];
                 Num t = J.time_c.is_zero() ? J.time_k : J.time_c == Num(1) ? now + J.time_k : J.time_c * now + J.time_k;
-                ends.push_back(End{CKey{reinterpret_cast<uintptr_t>(L.at_prog), semantics::with_start(ls, std::move(t))}, J.time_c});
+                ends.push_back(End{Wd::make(L.at_prog, semantics::with_start(ls, std::move(t))), J.time_c});
               } else {
-                ends.push_back(End{CKey{reinterpret_cast<uintptr_t>(L.at_prog), ls}, Num()});
+                ends.push_back(End{Wd::make(L.at_prog, ls), Num()});
               }
             }
             if (lim.max_configs && nodes.size() + live_agenda + extra_nodes + extra_agenda > *lim.max_configs)
@@ -806,8 +832,8 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
         // cache that `hit` points into).
         for (size_t r = 0; r < nroots; ++r) {
           if (hit[r] || !rok[r] || !summaries.on()) continue;  // (a replayed root keeps its summary)
-          const CKey& rk = index.at(r);
-          if (rk.wide()) continue;
+          const Key& rk = index.at(r);
+          if (Wd::is_wide(rk)) continue;
           const Config rc = wides.config(rk);
           // The sub-graph in topological order (reverse post-order).
           if (stamp.size() < nodes.size()) stamp.resize(nodes.size(), 0);
@@ -840,14 +866,14 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
           bool ok = true;
           for (size_t li = 0; li < topo.size() && ok; ++li) {
             const size_t g = static_cast<size_t>(topo[li]);
-            const CKey& ck = index.at(g);
+            const Key& ck = index.at(g);
             const Node<W>& nd = nodes[g];
-            if (ck.wide() || !ck.s->start.identical(now)) {
+            if (Wd::is_wide(ck) || !ck.s->start.identical(now)) {
               ok = false;
               break;
             }
             auto& L = sm.nodes[li];
-            L.prog = reinterpret_cast<T>(ck.a);
+            L.prog = Wd::compact_prog(ck);
             L.fl = ck.s->fl;
             L.kind = nd.kind;
             L.n = nd.n;
@@ -948,6 +974,15 @@ Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Li
   }
   finish_stats(out.stats, t0);
   return out;
+}
+
+template <class W>
+Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Limits& lim, Collection* shared) {
+  // Compact keys unless the first configurations are wide already (a
+  // configuration that becomes wide later goes through the side tables).
+  bool wide = lim.max_steps.has_value();
+  for (auto& s : starts) wide = wide || s.c.aux || s.c.steps;
+  return wide ? exact_impl<W, NoWides>(st, starts, lim, shared) : exact_impl<W, Wides>(st, starts, lim, shared);
 }
 
 template <class W>
