@@ -248,12 +248,11 @@ class Wides {
   static CKey make(T prog, State s) { return CKey{reinterpret_cast<uintptr_t>(prog), s}; }
   static bool is_wide(const CKey& k) { return k.wide(); }
   static T compact_prog(const CKey& k) { return reinterpret_cast<T>(k.a); }
-  CKey key(const Config& c) {
+  [[gnu::always_inline]] CKey key(const Config& c) {
     if (!c.aux && c.steps == 0) return CKey{reinterpret_cast<uintptr_t>(c.prog), c.s};
-    if (!t_) t_ = std::make_unique<support::FlatIndex<Config, ConfigHash>>();
-    return CKey{(static_cast<uintptr_t>(t_->insert(c).first) << 1) | 1, c.s};
+    return wide_key(c);
   }
-  Config config(const CKey& k) const {
+  [[gnu::always_inline]] Config config(const CKey& k) const {
     if (!k.wide()) return Config{reinterpret_cast<T>(k.a), k.s, nullptr, 0};
     return t_->at(k.a >> 1);
   }
@@ -265,6 +264,10 @@ class Wides {
   void swap(Wides& o) noexcept { t_.swap(o.t_); }
 
  private:
+  [[gnu::noinline]] CKey wide_key(const Config& c) {
+    if (!t_) t_ = std::make_unique<support::FlatIndex<Config, ConfigHash>>();
+    return CKey{(static_cast<uintptr_t>(t_->insert(c).first) << 1) | 1, c.s};
+  }
   std::unique_ptr<support::FlatIndex<Config, ConfigHash>> t_;
 };
 
@@ -358,14 +361,10 @@ class Probs {
   struct Pair {
     P p[2]{};
   };
-  uint32_t add(const P& p0, const P& p1) {
+  [[gnu::always_inline]] uint32_t add(const P& p0, const P& p1) {
     for (uint32_t r : recent_)
       if (r < v_.size() && same(v_[r].p[0], p0) && same(v_[r].p[1], p1)) return r;
-    const uint32_t id = static_cast<uint32_t>(v_.size());
-    v_.push_back(Pair{{p0, p1}});
-    recent_[1] = recent_[0];
-    recent_[0] = id;
-    return id;
+    return push(p0, p1);
   }
   const Pair& operator[](uint32_t i) const { return v_[i]; }
   void clear() {
@@ -375,6 +374,13 @@ class Probs {
   size_t bytes() const { return v_.capacity() * sizeof(Pair); }
 
  private:
+  [[gnu::noinline]] uint32_t push(const P& p0, const P& p1) {
+    const uint32_t id = static_cast<uint32_t>(v_.size());
+    v_.push_back(Pair{{p0, p1}});
+    recent_[1] = recent_[0];
+    recent_[0] = id;
+    return id;
+  }
   static bool same(double a, double b) { return std::bit_cast<uint64_t>(a) == std::bit_cast<uint64_t>(b); }
   static bool same(const Num& a, const Num& b) { return a.identical(b); }
   std::vector<Pair> v_;

@@ -36,10 +36,13 @@ class FlatMap {
  public:
   using Entry = std::pair<K, V>;
 
-  FlatMap() : slots_(8, 0) {}
+  // (The slots are allocated by the first emplace: many maps stay empty,
+  // such as the agenda's buckets of times not reached.)
+  FlatMap() = default;
 
   // The entry for k, inserting (k, v) when absent; second: inserted.
   std::pair<Entry*, bool> emplace(const K& k, V v) {
+    if (slots_.empty()) [[unlikely]] slots_.assign(8, 0);
     size_t h = Hash()(k);
     size_t mask = slots_.size() - 1;
     size_t i = support::fmix64(h) & mask;
@@ -55,6 +58,7 @@ class FlatMap {
   }
 
   Entry* find(const K& k) {
+    if (slots_.empty()) return nullptr;
     size_t mask = slots_.size() - 1;
     for (size_t i = support::fmix64(Hash()(k)) & mask;; i = (i + 1) & mask) {
       uint32_t e = slots_[i];
