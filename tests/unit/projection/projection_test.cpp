@@ -454,3 +454,59 @@ TEST_CASE("projection: collecting terms between time points changes no number", 
     if (w.eng().number_value(term("h"), f.s) == Num(3)) top += f.w;
   CHECK(top == Rational(1, 8));
 }
+
+namespace {
+// A stepper whose configurations gain an aux component (as a closed loop's
+// may), so that the exact driver's compact keys fall back to whole
+// configurations: the start (aux null) steps twice, with 1/4 and 3/4, to the
+// same configuration with aux &x (one merge); that one jumps to time 1 with
+// aux &y, which is final.
+struct AuxStepper : projection::Stepper {
+  semantics::Engine& e;
+  int x = 0, y = 0;
+  explicit AuxStepper(semantics::Engine& eng) : e(eng) {}
+  semantics::Engine& engine() override { return e; }
+  projection::Resolution resolve(const projection::Config& c) override {
+    projection::Resolution r;
+    r.at = c;
+    if (!c.aux) {
+      r.kind = projection::Resolution::Step;
+      r.n = 2;
+      r.ch[0].p = Num::ratio(1, 4);
+      r.ch[1].p = Num::ratio(3, 4);
+      r.ch[0].c = r.ch[1].c = projection::Config{c.prog, c.s, &x, 0};
+    } else if (c.aux == &x) {
+      r.kind = projection::Resolution::Jump;
+      r.time = Num(1);
+      r.at = projection::Config{c.prog, semantics::with_start(c.s, Num(1)), &y, 0};
+    } else {
+      r.kind = projection::Resolution::Final;
+    }
+    return r;
+  }
+};
+}  // namespace
+
+TEST_CASE("projection: configurations that gain an aux component merge and move as whole ones", "[projection][keys]") {
+  World w(kWalk, "walk.pg");
+  REQUIRE(w.ok());
+  AuxStepper st(w.eng());
+  auto starts = starts_for(w, term("nil"));
+  REQUIRE(starts.size() == 1);
+  for (bool steps : {false, true}) {
+    Limits lim;
+    if (steps) lim.max_steps = 10;  // (whole configurations as keys from the start)
+    auto o = projection::project_exact<Rational>(st, starts, lim);
+    REQUIRE_FALSE(o.error);
+    CHECK(o.final == Rational(1));
+    CHECK(o.stats.configurations == 3);  // the start, aux x at 0, aux y at 1
+    CHECK(o.stats.transitions == 3);     // two steps, one jump
+    CHECK(o.stats.merges == 1);          // the second step's child
+    REQUIRE(o.finals.size() == 1);
+    CHECK(o.finals[0].aux == &st.y);
+    CHECK(o.finals[0].s->start == Num(1));
+    auto d = projection::project_exact<double>(st, starts, lim);
+    CHECK(d.final == 1.0);
+    CHECK(d.stats.merges == 1);
+  }
+}
