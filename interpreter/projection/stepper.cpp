@@ -189,7 +189,7 @@ void PlainStepper::fp_store(const Config& c, const Entry& en, const semantics::R
   // As the plain cache: a small table first, four times as many slots while
   // more were stored than it holds.
   if (!fp_bits_ || (fp_bits_ < 16 && fp_stores_ > 2 * fp_.size())) {
-    fp_bits_ = fp_bits_ ? fp_bits_ + 2 : 10;
+    fp_bits_ = fp_bits_ ? fp_bits_ + 2 : 6;
     fp_.assign(size_t{1} << fp_bits_, FpSlot{});
     fp_used_.clear();
     fp_stores_ = 0;
