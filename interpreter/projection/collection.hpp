@@ -52,13 +52,17 @@ class Collection {
     size_t freed = semantics::state_gc::sweep();
     freed += ast::gc::sweep();
     // A sweep rebuilds the intern tables (old entries too): it waits for at
-    // least as many young ones as the tables hold.
-    threshold_ = std::max({min_, 2 * (ast::gc::young_count() + semantics::state_gc::young_count()),
-                           semantics::interned_states() + ast::interned_count()});
+    // least as many young ones as the tables hold, scaled by min_ / 4096 (the
+    // default), so that tests that set min_ small to collect often still do
+    // (whatever the tables hold from earlier tests in the same process).
+    const size_t tables = semantics::interned_states() + ast::interned_count();
+    const size_t floor = min_ >= kDefaultMin ? tables : tables / kDefaultMin * min_;
+    threshold_ = std::max({min_, 2 * (ast::gc::young_count() + semantics::state_gc::young_count()), floor});
     return freed;
   }
 
  private:
+  static constexpr size_t kDefaultMin = 4096;  // Limits::collect_min's default
   const Stepper& st_;
   bool on_ = false;
   size_t min_, threshold_;

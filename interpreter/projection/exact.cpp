@@ -443,6 +443,29 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
   std::vector<uint8_t> reached_fresh;
   std::vector<uint32_t> stamp;
   uint32_t stamp_gen = 0;
+  // Appends to `dst`, in post-order (a node after everything below it), the
+  // nodes reached from `root` through the children of Steps not cut by
+  // --max-steps that are not stamped with stamp_gen yet (root must be:
+  // it is stamped by the caller).
+  auto post_order = [&](size_t root, std::vector<int>& dst) {
+    dfs.clear();
+    dfs.push_back(static_cast<int>(root) * 4);
+    while (!dfs.empty()) {
+      int g = dfs.back() >> 2, k = dfs.back() & 3;
+      const Node<W>& nd = nodes[static_cast<size_t>(g)];
+      if (nd.kind == Resolution::Step && !nd.cut && k < nd.n) {
+        ++dfs.back();
+        int j = nd.child_idx[k];
+        if (stamp[static_cast<size_t>(j)] != stamp_gen) {
+          stamp[static_cast<size_t>(j)] = stamp_gen;
+          dfs.push_back(j * 4);
+        }
+      } else {
+        dst.push_back(g);
+        dfs.pop_back();
+      }
+    }
+  };
   std::vector<semantics::Validity> racc;  // per root: where its expansion holds
   std::vector<uint8_t> rok;
   semantics::Validity wide;  // every time a resolution can hold at (they hold within 2|now| + 2)
@@ -814,23 +837,7 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
         for (size_t r = 0; r < nroots; ++r) {
           if (stamp[r] == stamp_gen) continue;
           stamp[r] = stamp_gen;
-          dfs.clear();
-          dfs.push_back(static_cast<int>(r) * 4);
-          while (!dfs.empty()) {
-            int g = dfs.back() >> 2, k = dfs.back() & 3;
-            const Node<W>& nd = nodes[static_cast<size_t>(g)];
-            if (nd.kind == Resolution::Step && !nd.cut && k < nd.n) {
-              ++dfs.back();
-              int j = nd.child_idx[k];
-              if (stamp[static_cast<size_t>(j)] != stamp_gen) {
-                stamp[static_cast<size_t>(j)] = stamp_gen;
-                dfs.push_back(j * 4);
-              }
-            } else {
-              order.push_back(g);
-              dfs.pop_back();
-            }
-          }
+          post_order(r, order);
         }
       }
       if (summaries.on()) {
@@ -846,24 +853,8 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
           if (local_of.size() < nodes.size()) local_of.resize(nodes.size(), -1);
           ++stamp_gen;
           topo.clear();
-          dfs.clear();
-          dfs.push_back(static_cast<int>(r) * 4);
           stamp[r] = stamp_gen;
-          while (!dfs.empty()) {
-            int g = dfs.back() >> 2, k = dfs.back() & 3;
-            const Node<W>& nd = nodes[static_cast<size_t>(g)];
-            if (nd.kind == Resolution::Step && k < nd.n) {
-              ++dfs.back();
-              int j = nd.child_idx[k];
-              if (stamp[static_cast<size_t>(j)] != stamp_gen) {
-                stamp[static_cast<size_t>(j)] = stamp_gen;
-                dfs.push_back(j * 4);
-              }
-            } else {
-              topo.push_back(g);
-              dfs.pop_back();
-            }
-          }
+          post_order(r, topo);  // (no node is cut: summaries are off under --max-steps)
           std::reverse(topo.begin(), topo.end());
           Summary<W> sm;
           sm.valid = racc[r];

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "../support/projection_helpers.hpp"
 #include "../support/test_helpers.hpp"
 #include "projection/closed_loop.hpp"
 #include "projection/exact.hpp"
@@ -22,6 +23,7 @@ using pg::projection::PlainStepper;
 using pg::projection::Start;
 using pg::support::Num;
 using pg::support::Rational;
+using pgtest::starts_for;
 using pgtest::term;
 using pgtest::World;
 using pg::ast::T;
@@ -29,15 +31,9 @@ using pg::semantics::State;
 
 namespace {
 
-std::vector<Start> starts_for(World& w, T prog) {
-  std::vector<Start> st;
-  for (auto& [wt, s] : w.eng().initial_states()) st.push_back(Start{wt, projection::Config{prog, s, nullptr, 0}});
-  return st;
-}
-
 // Final mass by the value of the number fluent `h` in the final state.
 template <class W>
-std::map<std::string, W> finals_by(World& w, const Outcome<W>& o, const char* expr) {
+std::map<std::string, W> finals_by_number(World& w, const Outcome<W>& o, const char* expr) {
   std::map<std::string, W> m;
   for (auto& f : o.finals) m[w.eng().value(term(expr), f.s)->num.to_string()] += f.w;
   return m;
@@ -88,8 +84,8 @@ TEST_CASE("projection: exact and naive agree on three coins", "[projection]") {
     // P(h = 0) = .7*.5*.8 = .28; P(h = 3) = .3*.5*.2 = .03;
     // P(h = 1) = .3*.5*.8 + .7*.5*.8 + .7*.5*.2 = .12 + .28 + .07 = .47;
     // P(h = 2) = .3*.5*.8 + .3*.5*.2 + .7*.5*.2 = .12 + .03 + .07 = .22.
-    auto me = finals_by(w, ex, "h");
-    auto mn = finals_by(w, nv, "h");
+    auto me = finals_by_number(w, ex, "h");
+    auto mn = finals_by_number(w, nv, "h");
     CHECK(me == mn);
     CHECK(me["0"] == Rational(28, 100));
     CHECK(me["1"] == Rational(47, 100));

@@ -20,10 +20,9 @@ inline std::vector<pg::projection::Start> starts_for(World& w, pg::ast::T prog) 
   return st;
 }
 
-inline std::map<std::string, pg::support::Rational> finals_by(World& w,
-                                                             const pg::projection::Outcome<pg::support::Rational>& o,
-                                                             const char* expr) {
-  std::map<std::string, pg::support::Rational> m;
+template <class W>
+std::map<std::string, W> finals_by(World& w, const pg::projection::Outcome<W>& o, const char* expr) {
+  std::map<std::string, W> m;
   for (auto& f : o.finals) m[pg::ast::show(w.eng().value(term(expr), f.s))] += f.w;
   return m;
 }
