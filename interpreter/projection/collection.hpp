@@ -44,6 +44,12 @@ class Collection {
     semantics::state_gc::mark(c.s);
   }
   void mark(State s) { semantics::state_gc::mark(s); }
+  // A configuration held as its program and fluent part (the exact
+  // driver's compact keys: its state is made when it is resolved).
+  void mark(T prog, semantics::Fluents f) {
+    ast::gc::mark(prog);
+    semantics::state_gc::mark(f);
+  }
   // Frees what was not marked; the next collection waits until the young
   // generation has doubled (at least min_, and at least the size of the
   // intern tables), so the cost stays linear.

@@ -218,22 +218,24 @@ class Agenda {
 };
 
 // A configuration as the exact driver keeps it (in the agenda's buckets, the
-// index and the ends): 16 bytes, the program and the state, when there is no
-// aux component and no step count (every configuration but closed loop's and
-// those under --max-steps); otherwise the state and, tagged by the low bit
-// (programs are aligned), the configuration's number in a side table of
-// whole configurations (Wides) that the structure keeps beside it.
+// index and the ends): 16 bytes, the program and the fluent part, when there
+// is no aux component, no step count and the state's time is the time of the
+// structure that holds it (a bucket's time point, the index's now, an end's
+// time), so that a jump or a replayed step interns no state (the state is
+// made only when a configuration is resolved or ends); otherwise the state
+// and, tagged by the low bit (programs are aligned), the configuration's
+// number in a side table of whole configurations (Wides) that the structure
+// keeps beside it.
 struct CKey {
-  uintptr_t a;  // the program, or (number in the Wides << 1) | 1
-  State s;
-  bool operator==(const CKey& o) const { return a == o.a && s == o.s; }
+  uintptr_t a;    // the program, or (number in the Wides << 1) | 1
+  const void* b;  // compact: the fluent part (Fluents); wide: the state
+  bool operator==(const CKey& o) const { return a == o.a && b == o.b; }
   bool wide() const { return a & 1; }
 };
 struct CKeyHash {
   size_t operator()(const CKey& k) const {
-    // ConfigHash of (prog, s, nullptr, 0) for a compact key.
     size_t h = k.a * 0x9e3779b97f4a7c15ull;
-    h ^= reinterpret_cast<size_t>(k.s) + 0x7f4a7c15 + (h << 6) + (h >> 2);
+    h ^= reinterpret_cast<size_t>(k.b) + 0x7f4a7c15 + (h << 6) + (h >> 2);
     h ^= 0x1234567 + (h << 6) + (h >> 2);
     h ^= (h << 6) + (h >> 2);
     return h;
@@ -241,22 +243,36 @@ struct CKeyHash {
 };
 // The whole configurations behind a structure's wide keys, each once (so
 // that equal configurations have equal keys). Made on the first one.
+// Every key is relative to a time `t` (the structure's): a compact key's
+// configuration has the state of its fluent part at t.
 class Wides {
  public:
   using Key = CKey;
   using Hash = CKeyHash;
-  static CKey make(T prog, State s) { return CKey{reinterpret_cast<uintptr_t>(prog), s}; }
+  static CKey make(T prog, semantics::Fluents f, const Num&) { return CKey{reinterpret_cast<uintptr_t>(prog), f}; }
   static bool is_wide(const CKey& k) { return k.wide(); }
   static T compact_prog(const CKey& k) { return reinterpret_cast<T>(k.a); }
-  [[gnu::always_inline]] CKey key(const Config& c) {
-    if (!c.aux && c.steps == 0) return CKey{reinterpret_cast<uintptr_t>(c.prog), c.s};
+  static semantics::Fluents compact_fl(const CKey& k) { return static_cast<semantics::Fluents>(k.b); }
+  [[gnu::always_inline]] CKey key(const Config& c, const Num& t) {
+    if (!c.aux && c.steps == 0 && c.s->start.identical(t)) return CKey{reinterpret_cast<uintptr_t>(c.prog), c.s->fl};
     return wide_key(c);
   }
-  [[gnu::always_inline]] Config config(const CKey& k) const {
-    if (!k.wide()) return Config{reinterpret_cast<T>(k.a), k.s, nullptr, 0};
+  [[gnu::always_inline]] Config config(const CKey& k, const Num& t) const {
+    if (!k.wide()) return Config{compact_prog(k), semantics::state_at(compact_fl(k), t), nullptr, 0};
     return t_->at(k.a >> 1);
   }
-  T prog(const CKey& k) const { return k.wide() ? t_->at(k.a >> 1).prog : reinterpret_cast<T>(k.a); }
+  T prog(const CKey& k) const { return k.wide() ? t_->at(k.a >> 1).prog : compact_prog(k); }
+  semantics::Fluents fl(const CKey& k) const { return k.wide() ? t_->at(k.a >> 1).s->fl : compact_fl(k); }
+  // The deterministic order of a time point's roots: by the ids of the
+  // fluent part (compact) or of the state (wide), the two kept apart.
+  static uint64_t order_id(const CKey& k) {
+    return k.wide() ? static_cast<State>(k.b)->id * 2 + 1 : compact_fl(k)->id * 2;
+  }
+  void mark(Collection& gc, const CKey& k, const Num& t) const {
+    if (k.wide()) gc.mark(t_->at(k.a >> 1));
+    else gc.mark(compact_prog(k), compact_fl(k));
+    (void)t;
+  }
   void clear() {
     if (t_) t_->clear();
   }
@@ -277,12 +293,18 @@ class NoWides {
  public:
   using Key = Config;
   using Hash = ConfigHash;
-  static Config make(T prog, State s) { return Config{prog, s, nullptr, 0}; }
+  static Config make(T prog, semantics::Fluents f, const Num& t) {
+    return Config{prog, semantics::state_at(f, t), nullptr, 0};
+  }
   static bool is_wide(const Config& k) { return k.aux || k.steps; }
   static T compact_prog(const Config& k) { return k.prog; }
-  const Config& key(const Config& c) const { return c; }
-  const Config& config(const Config& k) const { return k; }
+  static semantics::Fluents compact_fl(const Config& k) { return k.s->fl; }
+  const Config& key(const Config& c, const Num&) const { return c; }
+  const Config& config(const Config& k, const Num&) const { return k; }
   T prog(const Config& k) const { return k.prog; }
+  semantics::Fluents fl(const Config& k) const { return k.s->fl; }
+  static uint64_t order_id(const Config& k) { return k.s->id; }
+  void mark(Collection& gc, const Config& k, const Num&) const { gc.mark(k); }
   void clear() {}
   size_t bytes() const { return 0; }
   void swap(NoWides&) noexcept {}
@@ -294,14 +316,25 @@ class CBucket {
  public:
   using Key = typename Wd::Key;
   using Entry = std::pair<Key, W>;
-  std::pair<Entry*, bool> emplace(const Config& c, W w) { return map_.emplace(wides_.key(c), std::move(w)); }
-  std::pair<Entry*, bool> emplace_compact(const Key& k, W w) { return map_.emplace(k, std::move(w)); }
-  // A configuration keyed in `src` (another structure's Wides).
-  std::pair<Entry*, bool> emplace(const Wd& src, const Key& k, W w) {
-    if (!Wd::is_wide(k)) return map_.emplace(k, std::move(w));
-    return map_.emplace(wides_.key(src.config(k)), std::move(w));
+  // A configuration (whose state is at time t) or a key relative to t
+  // (kept in `src`, another structure's Wides). A bucket's keys are
+  // relative to the time of its first one (later ones compare equal to it,
+  // and are wide where they are not identical).
+  std::pair<Entry*, bool> emplace(const Config& c, const Num& t, W w) {
+    at(t);
+    return map_.emplace(wides_.key(c, time_), std::move(w));
   }
-  Config config(const Key& k) const { return wides_.config(k); }
+  std::pair<Entry*, bool> emplace(const Wd& src, const Key& k, const Num& t, W w) {
+    if (at(t) && !Wd::is_wide(k)) return map_.emplace(k, std::move(w));
+    return map_.emplace(wides_.key(src.config(k, t), time_), std::move(w));
+  }
+  Config config(const Key& k) const { return wides_.config(k, time_); }
+  // Whether t is the bucket's time (its keys are relative to that).
+  bool at_time(const Num& t) const { return t.identical(time_); }
+  semantics::Fluents fl(const Key& k) const { return wides_.fl(k); }
+  void mark(Collection& gc) {
+    for (auto& [k, w] : map_) wides_.mark(gc, k, time_);
+  }
   T prog(const Key& k) const { return wides_.prog(k); }
   size_t size() const { return map_.size(); }
   std::vector<Entry>& entries() { return map_.entries(); }
@@ -314,12 +347,22 @@ class CBucket {
   void swap(CBucket& o) noexcept {
     map_.swap(o.map_);
     wides_.swap(o.wides_);
+    std::swap(time_, o.time_);
   }
   size_t bytes() const { return map_.bytes() + wides_.bytes(); }
 
  private:
+  // Whether t is the bucket's time (it is when the bucket is empty).
+  [[gnu::always_inline]] bool at(const Num& t) {
+    if (map_.size() == 0) {
+      time_ = t;
+      return true;
+    }
+    return t.identical(time_);
+  }
   support::FlatMap<Key, W, typename Wd::Hash> map_;
   Wd wides_;
+  Num time_;
 };
 
 // A configuration of the time point being expanded: what propagation needs
@@ -346,8 +389,9 @@ struct Node {
 };
 template <class K>
 struct End {
-  K at;        // (in the index's Wides) Jump: at.s is already at the wake time
+  K at;        // (in the index's Wides, relative to t)
   Num time_c;  // Jump, with summaries: the wake time's coefficient of now (Stepper::last_reuse)
+  Num t;       // the end's time: now, or a Jump's wake time
 };
 
 // The Step probabilities of a time point's nodes, as the weight type where
@@ -411,11 +455,11 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
   // time point being expanded.
   const bool weigh = lim.max_configs.has_value();
   uint64_t extra_agenda = 0, extra_nodes = 0;
-  auto extra = [&](const Config& c) -> uint64_t { return weigh ? config_weight(c.prog) - 1 : 0; };
+  auto extra = [&](T prog) -> uint64_t { return weigh ? config_weight(prog) - 1 : 0; };
   for (auto& s : starts) {
-    auto [e, fresh] = bucket_at(s.c.s->start).emplace(s.c, weight_from<W>(s.w));
+    auto [e, fresh] = bucket_at(s.c.s->start).emplace(s.c, s.c.s->start, weight_from<W>(s.w));
     if (!fresh) e->second += weight_from<W>(s.w), ++out.stats.merges;
-    else ++live_agenda, extra_agenda += extra(s.c);
+    else ++live_agenda, extra_agenda += extra(s.c.prog);
   }
   const bool track_steps = lim.max_steps.has_value();
   // An end configuration as the user sees it (a relative stepper's program
@@ -489,37 +533,27 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
     return bytes;
   };
   std::vector<W> fw;
-  std::vector<State> fs;
-  std::vector<Key> fe;  // (compact: a summary's configurations have no aux, no steps)
-  auto replay_alone = [&](const Summary<W>& sm, const Config& rc, const W& rw, const Num& now) {
+  std::vector<semantics::Fluents> ff;
+  auto replay_alone = [&](const Summary<W>& sm, semantics::Fluents rf, const W& rw, const Num& now) {
     const size_t nl = sm.nodes.size();
     fw.assign(nl, W{});
-    fs.assign(nl, nullptr);
-    fe.resize(nl);
+    ff.assign(nl, nullptr);
     ++out.stats.configurations;
     fw[0] += rw;
-    const State rs = rc.s;
-    fs[0] = rs;
+    ff[0] = rf;
     for (size_t li = 0; li < nl; ++li) {
       const auto& L = sm.nodes[li];
       if (L.kind == Resolution::Step) {
         for (int k = 0; k < L.n; ++k) {
           const size_t ci = static_cast<size_t>(L.child[k]);
           ++out.stats.transitions;
-          if (fs[ci]) {
+          if (ff[ci]) {
             ++out.stats.merges;
             continue;
           }
-          const auto& C = sm.nodes[ci];
-          fs[ci] = C.fl == rs->fl ? rs : semantics::state_at(C.fl, now);
+          ff[ci] = sm.nodes[ci].fl;
           ++out.stats.configurations;
         }
-      } else if (L.kind == Resolution::Jump) {
-        const auto& J = sm.wakes[static_cast<size_t>(L.child[0])];
-        Num t = J.time_c.is_zero() ? J.time_k : J.time_c == Num(1) ? now + J.time_k : J.time_c * now + J.time_k;
-        fe[li] = Wd::make(L.at_prog, semantics::with_start(fs[li], std::move(t)));
-      } else {
-        fe[li] = Wd::make(L.at_prog, fs[li]);
       }
     }
     ++out.stats.replayed;
@@ -534,20 +568,21 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
       switch (static_cast<Resolution::Kind>(L.kind)) {
         case Resolution::Final:
           out.final += nw;
-          add_end(out.finals, fidx, Config{Wd::compact_prog(fe[li]), fe[li].s, nullptr, 0}, nw);
+          add_end(out.finals, fidx, Config{L.at_prog, semantics::state_at(ff[li], now), nullptr, 0}, nw);
           break;
         case Resolution::Blocked:
           out.blocked += nw;
-          add_end(out.blockeds, bidx, Config{Wd::compact_prog(fe[li]), fe[li].s, nullptr, 0}, nw);
+          add_end(out.blockeds, bidx, Config{L.at_prog, semantics::state_at(ff[li], now), nullptr, 0}, nw);
           break;
         case Resolution::Jump: {
           ++out.stats.transitions;
-          const Key& at = fe[li];
-          if (lim.horizon && *lim.horizon < at.s->start) {
+          const auto& J = sm.wakes[static_cast<size_t>(L.child[0])];
+          Num t = J.time_c.is_zero() ? J.time_k : J.time_c == Num(1) ? now + J.time_k : J.time_c * now + J.time_k;
+          if (lim.horizon && *lim.horizon < t) {
             out.cut += nw;
             break;
           }
-          auto [e, fresh] = bucket_at(at.s->start).emplace_compact(at, nw);
+          auto [e, fresh] = bucket_at(t).emplace(wides, Wd::make(L.at_prog, ff[li], t), t, nw);
           if (!fresh) {
             e->second += nw;
             ++out.stats.merges;
@@ -576,9 +611,7 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
         nodes.clear();
         index.clear();
         wides.clear();
-        agenda.for_each([&](Bucket& b) {
-          for (auto& [c, w] : b) gc.mark(b.config(c));
-        });
+        agenda.for_each([&](Bucket& b) { b.mark(gc); });
         for (auto& e : out.finals) gc.mark(e.s);
         for (auto& e : out.blockeds) gc.mark(e.s);
         for (auto& e : out.stuck_ends) gc.mark(e.at);
@@ -597,7 +630,7 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
       const Num now = agenda.pop(bucket);
       live_agenda -= bucket.size();
       if (weigh)
-        for (auto& [c, w] : bucket) extra_agenda -= extra(bucket.config(c));
+        for (auto& [c, w] : bucket) extra_agenda -= extra(bucket.prog(c));
       extra_nodes = 0;
       if (bucket.size() == 1 && summaries.on() && !weigh && !lim.rebuild_order) {
         // One root whose summary holds now (the coin loop's every time
@@ -605,9 +638,9 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
         // distinct configurations, each reached first through one edge)
         // and its nodes are already in topological order.
         auto& [k, w] = bucket.entries()[0];
-        const Config c = bucket.config(k);
-        if (const Summary<W>* sm = c.aux ? nullptr : summaries.find(c.prog, c.s->fl, now)) {
-          replay_alone(*sm, c, w, now);
+        const Summary<W>* sm = Wd::is_wide(k) ? nullptr : summaries.find(Wd::compact_prog(k), Wd::compact_fl(k), now);
+        if (sm && bucket.at_time(now)) {
+          replay_alone(*sm, Wd::compact_fl(k), w, now);
           bucket.clear();
           continue;
         }
@@ -627,7 +660,8 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
         std::sort(roots.begin(), roots.end(), [&st, &bucket](auto& ea, auto& eb) {
           const Config a = bucket.config(ea.first), b = bucket.config(eb.first);
           if (a.prog->id != b.prog->id) return a.prog->id < b.prog->id;
-          if (a.s->id != b.s->id) return a.s->id < b.s->id;
+          const uint64_t ia = Wd::order_id(ea.first), ib = Wd::order_id(eb.first);
+          if (ia != ib) return ia < ib;
           if (a.aux != b.aux) return st.aux_order(a.aux) < st.aux_order(b.aux);
           return a.steps < b.steps;
         });
@@ -637,7 +671,7 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
         sort_keys.clear();
         for (size_t i = 0; i < roots.size(); ++i) {
           const Key& k = roots[i].first;
-          sort_keys.push_back(RootKey{bucket.prog(k)->id, k.s->id, Wd::is_wide(k) ? bucket.config(k).steps : 0,
+          sort_keys.push_back(RootKey{bucket.prog(k)->id, Wd::order_id(k), Wd::is_wide(k) ? bucket.config(k).steps : 0,
                                       static_cast<uint32_t>(i)});
         }
         std::sort(sort_keys.begin(), sort_keys.end(), [](const RootKey& a, const RootKey& b) {
@@ -654,14 +688,14 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
         if (fresh) {
           nodes.push_back(Node<W>{});
           ++out.stats.configurations;
-          if (weigh) extra_nodes += extra(wides.config(c));
+          if (weigh) extra_nodes += extra(wides.prog(c));
         } else {
           ++out.stats.merges;
         }
         return i;
       };
       for (auto& [c, w] : roots) {
-        int i = get(Wd::is_wide(c) ? wides.key(bucket.config(c)) : c);
+        int i = get(Wd::is_wide(c) || !bucket.at_time(now) ? wides.key(bucket.config(c), now) : c);
         nodes[static_cast<size_t>(i)].w += w;
       }
       size_t nroots = nodes.size();
@@ -670,7 +704,7 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
       if (summaries.on())
         for (size_t r = 0; r < nroots; ++r) {
           const Key& c = index.at(r);
-          if (!Wd::is_wide(c)) hit[r] = summaries.find(Wd::compact_prog(c), c.s->fl, now);
+          if (!Wd::is_wide(c)) hit[r] = summaries.find(Wd::compact_prog(c), Wd::compact_fl(c), now);
         }
       // Depth-first expansion; a back edge is a loop that makes no progress in time.
       // With summaries: the interval over which each root's expansion is the
@@ -698,7 +732,6 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
           lg[0] = static_cast<int>(r);
           reached_fresh[0] = 1;
           nodes[r].colour = 2;
-          const State rs = index.at(r).s;
           for (size_t li = 0; li < nl; ++li) {
             if (!reached_fresh[li]) continue;
             const auto& L = sm.nodes[li];
@@ -710,9 +743,8 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
               for (int k = 0; k < L.n; ++k) {
                 const size_t c = static_cast<size_t>(L.child[k]);
                 const auto& C = sm.nodes[c];
-                const State cs = C.fl == rs->fl ? rs : semantics::state_at(C.fl, now);
                 const size_t before = nodes.size();
-                int j = get(Wd::make(C.prog, cs));
+                int j = get(Wd::make(C.prog, C.fl, now));
                 ++out.stats.transitions;
                 nodes[g].child_idx[k] = j;
                 lg[c] = j;
@@ -727,13 +759,14 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
               }
             } else {
               nodes[g].end() = static_cast<int>(ends.size());
-              const State ls = index.at(g).s;
+              const semantics::Fluents lf = Wd::compact_fl(index.at(g));
               if (L.kind == Resolution::Jump) {
                 const auto& J = sm.wakes[static_cast<size_t>(L.child[0])];
                 Num t = J.time_c.is_zero() ? J.time_k : J.time_c == Num(1) ? now + J.time_k : J.time_c * now + J.time_k;
-                ends.push_back(End{Wd::make(L.at_prog, semantics::with_start(ls, std::move(t))), J.time_c});
+                Key at = Wd::make(L.at_prog, lf, t);
+                ends.push_back(End{std::move(at), J.time_c, std::move(t)});
               } else {
-                ends.push_back(End{Wd::make(L.at_prog, ls), Num()});
+                ends.push_back(End{Wd::make(L.at_prog, lf, now), Num(), now});
               }
             }
             if (lim.max_configs && nodes.size() + live_agenda + extra_nodes + extra_agenda > *lim.max_configs)
@@ -757,7 +790,7 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
           auto& n = nodes[static_cast<size_t>(i)];
           if (n.colour == 0) {
             n.colour = 1;
-            const Config key = wides.config(index.at(static_cast<size_t>(i)));
+            const Config key = wides.config(index.at(static_cast<size_t>(i)), now);
             Resolution res = st.resolve(key);
             if (res.kind == Resolution::Error) throw std::move(*res.error);
             Num time_c;
@@ -774,7 +807,7 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
               for (int k = 0; k < res.n; ++k) {
                 Config c = res.ch[k].c;
                 c.steps = track_steps ? steps + 1 : 0;
-                int j = get(wides.key(c));
+                int j = get(wides.key(c, now));
                 nodes[static_cast<size_t>(i)].child_idx[k] = j;
                 ++out.stats.transitions;
                 auto& cn = nodes[static_cast<size_t>(j)];
@@ -801,11 +834,11 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
               nd.depth_or_p = probs.add(p[0], p[1]);
             } else {
               nd.end() = static_cast<int>(ends.size());
-              ends.push_back(End{wides.key(res.at), std::move(time_c)});
+              ends.push_back(End{wides.key(res.at, res.at.s->start), std::move(time_c), res.at.s->start});
             }
             if (cut && lim.explain) {  // where the run is when --max-steps cuts it
               nd.end() = static_cast<int>(ends.size());
-              ends.push_back(End{wides.key(res.at), Num()});
+              ends.push_back(End{wides.key(res.at, res.at.s->start), Num(), res.at.s->start});
             }
             if (lim.max_configs && nodes.size() + live_agenda + extra_nodes + extra_agenda > *lim.max_configs)
               throw RuntimeError{{}, "more than " + std::to_string(*lim.max_configs) +
@@ -847,7 +880,6 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
           if (hit[r] || !rok[r] || !summaries.on()) continue;  // (a replayed root keeps its summary)
           const Key& rk = index.at(r);
           if (Wd::is_wide(rk)) continue;
-          const Config rc = wides.config(rk);
           // The sub-graph in topological order (reverse post-order).
           if (stamp.size() < nodes.size()) stamp.resize(nodes.size(), 0);
           if (local_of.size() < nodes.size()) local_of.resize(nodes.size(), -1);
@@ -865,13 +897,13 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
             const size_t g = static_cast<size_t>(topo[li]);
             const Key& ck = index.at(g);
             const Node<W>& nd = nodes[g];
-            if (Wd::is_wide(ck) || !ck.s->start.identical(now)) {
+            if (Wd::is_wide(ck)) {  // (a compact key of the index is at now)
               ok = false;
               break;
             }
             auto& L = sm.nodes[li];
             L.prog = Wd::compact_prog(ck);
-            L.fl = ck.s->fl;
+            L.fl = Wd::compact_fl(ck);
             L.kind = nd.kind;
             L.n = nd.n;
             if (nd.kind == Resolution::Step) {
@@ -884,52 +916,57 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
               L.at_prog = wides.prog(en.at);
               if (nd.kind == Resolution::Jump) {
                 L.child[0] = static_cast<int>(sm.wakes.size());
-                sm.wakes.push_back({en.time_c, en.at.s->start - en.time_c * now});
+                sm.wakes.push_back({en.time_c, en.t - en.time_c * now});
               }
             }
           }
           if (!ok || sm.valid.point || !sm.valid.contains(now)) continue;
-          summaries.store(rc.prog, rc.s->fl, std::move(sm));
+          summaries.store(Wd::compact_prog(rk), Wd::compact_fl(rk), std::move(sm));
         }
       }
       if (nodes.size() + live_agenda > out.stats.peak_configurations) {
         out.stats.peak_configurations = nodes.size() + live_agenda;
         out.stats.peak_config_bytes = held_bytes();
       }
+      // The configuration a final, blocked, jumping or cut node ends in.
+      auto end_config = [&](const Node<W>& n) {
+        const End& en = ends[static_cast<size_t>(n.end())];
+        return wides.config(en.at, en.t);
+      };
       // Propagate weights in topological order (reverse post-order).
       for (size_t oi = order.size(); oi-- > 0;) {
         auto& n = nodes[static_cast<size_t>(order[oi])];
         if (support::is_zero(n.w)) continue;
         if (n.cut) {
           out.cut += n.w;
-          if (lim.explain) out.cut_ends.push_back(EndConfig<W>{shown(wides.config(ends[static_cast<size_t>(n.end())].at)), n.w, false, now});
+          if (lim.explain) out.cut_ends.push_back(EndConfig<W>{shown(end_config(n)), n.w, false, now});
           continue;
         }
         switch (static_cast<Resolution::Kind>(n.kind)) {
           case Resolution::Final:
             out.final += n.w;
-            add_end(out.finals, fidx, wides.config(ends[static_cast<size_t>(n.end())].at), n.w);
+            add_end(out.finals, fidx, end_config(n), n.w);
             break;
           case Resolution::Blocked:
             out.blocked += n.w;
-            add_end(out.blockeds, bidx, wides.config(ends[static_cast<size_t>(n.end())].at), n.w);
-            if (lim.explain) add_stuck(out.stuck_ends, sidx, shown(wides.config(ends[static_cast<size_t>(n.end())].at)), n.w);
+            add_end(out.blockeds, bidx, end_config(n), n.w);
+            if (lim.explain) add_stuck(out.stuck_ends, sidx, shown(end_config(n)), n.w);
             break;
           case Resolution::Jump: {
             ++out.stats.transitions;
             const End& en = ends[static_cast<size_t>(n.end())];
-            if (lim.horizon && *lim.horizon < en.at.s->start) {
+            if (lim.horizon && *lim.horizon < en.t) {
               out.cut += n.w;
-              if (lim.explain) out.cut_ends.push_back(EndConfig<W>{shown(wides.config(en.at)), n.w, true, now});
+              if (lim.explain) out.cut_ends.push_back(EndConfig<W>{shown(end_config(n)), n.w, true, now});
               break;
             }
-            auto [e, fresh] = bucket_at(en.at.s->start).emplace(wides, en.at, n.w);
+            auto [e, fresh] = bucket_at(en.t).emplace(wides, en.at, en.t, n.w);
             if (!fresh) {
               e->second += n.w;
               ++out.stats.merges;
             } else {
               ++live_agenda;
-              if (weigh) extra_agenda += extra(wides.config(en.at));
+              if (weigh) extra_agenda += extra(wides.prog(en.at));
             }
             break;
           }
