@@ -389,9 +389,8 @@ struct Node {
 };
 template <class K>
 struct End {
-  K at;        // (in the index's Wides, relative to t)
-  Num time_c;  // Jump, with summaries: the wake time's coefficient of now (Stepper::last_reuse)
-  Num t;       // the end's time: now, or a Jump's wake time
+  K at;   // (in the index's Wides, relative to t)
+  Num t;  // the end's time: now, or a Jump's wake time
 };
 
 // The Step probabilities of a time point's nodes, as the weight type where
@@ -470,6 +469,9 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
   };
   std::vector<Node<W>> nodes;
   std::vector<End> ends;
+  // With summaries, per end: a Jump's wake time's coefficient of now
+  // (Stepper::last_reuse), which a summary keeps.
+  std::vector<Num> end_tc;
   // The time point's configurations, numbered as they are found (their
   // wide keys' configurations in `wides`, with those of wide ends).
   support::FlatIndex<Key, typename Wd::Hash> index;
@@ -647,6 +649,8 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
       }
       nodes.clear();
       ends.clear();
+      end_tc.clear();
+      const bool keep_tc = summaries.on();  // (for the whole time point: a store may turn summaries off)
       index.clear();
       wides.clear();
       probs.clear();
@@ -764,9 +768,11 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
                 const auto& J = sm.wakes[static_cast<size_t>(L.child[0])];
                 Num t = J.time_c.is_zero() ? J.time_k : J.time_c == Num(1) ? now + J.time_k : J.time_c * now + J.time_k;
                 Key at = Wd::make(L.at_prog, lf, t);
-                ends.push_back(End{std::move(at), J.time_c, std::move(t)});
+                ends.push_back(End{std::move(at), std::move(t)});
+                end_tc.push_back(J.time_c);
               } else {
-                ends.push_back(End{Wd::make(L.at_prog, lf, now), Num(), now});
+                ends.push_back(End{Wd::make(L.at_prog, lf, now), now});
+                end_tc.emplace_back();
               }
             }
             if (lim.max_configs && nodes.size() + live_agenda + extra_nodes + extra_agenda > *lim.max_configs)
@@ -790,8 +796,21 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
           auto& n = nodes[static_cast<size_t>(i)];
           if (n.colour == 0) {
             n.colour = 1;
-            const Config key = wides.config(index.at(static_cast<size_t>(i)), now);
-            Resolution res = st.resolve(key);
+            // A compact configuration is resolved from its fluent part: a
+            // cache's answer then makes no state (Resolution::at_fl).
+            const Key& ik = index.at(static_cast<size_t>(i));
+            const bool by_fl = std::is_same_v<Wd, Wides> && !Wd::is_wide(ik);
+            const Config key = by_fl ? Config{Wd::compact_prog(ik), nullptr, nullptr, 0} : wides.config(ik, now);
+            Resolution res = by_fl ? st.resolve_fl(key.prog, Wd::compact_fl(ik), now) : st.resolve(key);
+            const bool lazy = res.at_fl != nullptr;
+            // Where the resolution ends (final, blocked, jumped, cut), keyed
+            // relative to that time.
+            auto end_of = [&]() {
+              if (!lazy) return End{wides.key(res.at, res.at.s->start), res.at.s->start};
+              Num te = res.kind == Resolution::Jump ? res.time : now;
+              Key at = Wd::make(res.at.prog, res.at_fl, te);
+              return End{std::move(at), std::move(te)};
+            };
             if (res.kind == Resolution::Error) throw std::move(*res.error);
             Num time_c;
             if (reuse_ok && !st.last_reuse(racc[r], time_c)) reuse_ok = false;
@@ -805,9 +824,14 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
                 throw semantics::no_progress(st.engine(), semantics::NoProgress::TooManySteps,
                                              st.absolute(res.at.prog, now), now);
               for (int k = 0; k < res.n; ++k) {
-                Config c = res.ch[k].c;
-                c.steps = track_steps ? steps + 1 : 0;
-                int j = get(wides.key(c, now));
+                int j;
+                if (lazy) {
+                  j = get(Wd::make(res.ch[k].c.prog, res.ch_fl[k], now));  // (compact: no steps)
+                } else {
+                  Config c = res.ch[k].c;
+                  c.steps = track_steps ? steps + 1 : 0;
+                  j = get(wides.key(c, now));
+                }
                 nodes[static_cast<size_t>(i)].child_idx[k] = j;
                 ++out.stats.transitions;
                 auto& cn = nodes[static_cast<size_t>(j)];
@@ -834,11 +858,13 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
               nd.depth_or_p = probs.add(p[0], p[1]);
             } else {
               nd.end() = static_cast<int>(ends.size());
-              ends.push_back(End{wides.key(res.at, res.at.s->start), std::move(time_c), res.at.s->start});
+              ends.push_back(end_of());
+              if (keep_tc) end_tc.push_back(std::move(time_c));
             }
             if (cut && lim.explain) {  // where the run is when --max-steps cuts it
               nd.end() = static_cast<int>(ends.size());
-              ends.push_back(End{wides.key(res.at, res.at.s->start), Num(), res.at.s->start});
+              ends.push_back(end_of());
+              if (keep_tc) end_tc.emplace_back();
             }
             if (lim.max_configs && nodes.size() + live_agenda + extra_nodes + extra_agenda > *lim.max_configs)
               throw RuntimeError{{}, "more than " + std::to_string(*lim.max_configs) +
@@ -873,7 +899,7 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
           post_order(r, order);
         }
       }
-      if (summaries.on()) {
+      if (keep_tc && summaries.on()) {
         // Summaries of the roots just expanded (last: a store may empty the
         // cache that `hit` points into).
         for (size_t r = 0; r < nroots; ++r) {
@@ -916,7 +942,8 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
               L.at_prog = wides.prog(en.at);
               if (nd.kind == Resolution::Jump) {
                 L.child[0] = static_cast<int>(sm.wakes.size());
-                sm.wakes.push_back({en.time_c, en.t - en.time_c * now});
+                const Num& tc = end_tc[static_cast<size_t>(nd.end())];
+                sm.wakes.push_back({tc, en.t - tc * now});
               }
             }
           }

@@ -63,42 +63,55 @@ Resolution PlainStepper::resolve_absolute(const Config& c) {
   return resolve_plain(a);
 }
 
+bool PlainStepper::relative_time(const Num& now) {
+  static const Num kHuge(int64_t{1000000000000}), kMinusHuge(-int64_t{1000000000000});
+  return now.exact() && now.compare(kHuge) < 0 && now.compare(kMinusHuge) > 0;
+}
+
+bool PlainStepper::find_cached(const Key& key, const Num& now) {
+  if (cache_bits_) {
+    Slot& sl = slot(key);
+    if (sl.gen == cache_gen_ && sl.key == key && sl.entry.valid.contains(now)) {
+      ++hits_;
+      last_ = &sl.entry;
+      return true;
+    }
+  }
+  if (fp_bits_ && fp_find(key.prog, key.fl, now, fp_entry_)) {
+    ++hits_;
+    ++fp_hits_;
+    // Kept in the plain cache too while that one pays (configurations that
+    // come back: then the next answer costs no reads); where they do not
+    // come back (exact projection by class) it would only be evicted.
+    if (stores_ < 4096 || (hits_ - fp_hits_) * 8 >= misses_ + fp_hits_) {
+      store(key, fp_entry_);
+      last_ = &slot(key).entry;
+    } else {
+      last_ = &fp_entry_;
+    }
+    return true;
+  }
+  return false;
+}
+
 Resolution PlainStepper::resolve(const Config& c) {
   last_ = nullptr;
   if (!rel_) return resolve_plain(c);
   const Num& now = c.s->start;
-  // Relative arithmetic is exact: times that are not (doubles) or are huge
-  // go the absolute way.
-  static const Num kHuge(int64_t{1000000000000}), kMinusHuge(-int64_t{1000000000000});
-  if (!now.exact() || !(now.compare(kHuge) < 0 && now.compare(kMinusHuge) > 0)) return resolve_absolute(c);
-  // A cache that does not pay (configurations that never come back, as in
-  // exact projection by class) is given up: resolutions are then only
-  // computed, still relative.
-  const bool caching = misses_ < 2048 || hits_ * 8 >= misses_;
+  if (!relative_time(now)) return resolve_absolute(c);
+  const bool cache = caching();
   Key key{c.prog, c.s->fl};
-  Slot* sl = caching && cache_bits_ ? &slot(key) : nullptr;
-  if (sl && sl->gen == cache_gen_ && sl->key == key && sl->entry.valid.contains(now)) {
-    ++hits_;
-    last_ = &sl->entry;
-    return from_cache(sl->entry, c);
-  }
-  if (caching && fp_bits_) {
-    if (fp_find(c, fp_entry_)) {
-      ++hits_;
-      ++fp_hits_;
-      // Kept in the plain cache too while that one pays (configurations
-      // that come back: then the next answer costs no reads); where they do
-      // not come back (exact projection by class) it would only be evicted.
-      if (stores_ < 4096 || (hits_ - fp_hits_) * 8 >= misses_ + fp_hits_) {
-        store(key, fp_entry_);
-        last_ = &slot(key).entry;
-      } else {
-        last_ = &fp_entry_;
-      }
-      return from_cache(*last_, c);
-    }
-  }
-  return resolve_miss(c, key, caching);
+  if (cache && find_cached(key, now)) return from_cache(*last_, c);
+  return resolve_miss(c, key, cache);
+}
+
+Resolution PlainStepper::resolve_fl(T prog, semantics::Fluents fl, const Num& now) {
+  last_ = nullptr;
+  if (!rel_ || !relative_time(now)) return resolve(Config{prog, semantics::state_at(fl, now), nullptr, 0});
+  const bool cache = caching();
+  Key key{prog, fl};
+  if (cache && find_cached(key, now)) return from_cache_fl(*last_, fl, now);
+  return resolve_miss(Config{prog, semantics::state_at(fl, now), nullptr, 0}, key, cache);
 }
 
 size_t PlainStepper::fp_hash(T prog, uint32_t shape, const std::vector<T>& values) {
@@ -107,11 +120,10 @@ size_t PlainStepper::fp_hash(T prog, uint32_t shape, const std::vector<T>& value
   return support::fmix64(h);
 }
 
-bool PlainStepper::fp_find(const Config& c, Entry& en) {
-  auto it = fp_shapes_of_.find(c.prog);
+bool PlainStepper::fp_find(T prog, semantics::Fluents fl, const Num& now, Entry& en) {
+  auto it = fp_shapes_of_.find(prog);
   if (it == fp_shapes_of_.end() || !it->second.pays()) return false;
   const domain::Domain& d = e_.domain();
-  const Num& now = c.s->start;
   // A resolution holds within twice the magnitude of the time it was
   // computed at (Engine::begin_validity): an entry from an earlier time would
   // hand on a narrower interval than a walk now (and the summaries built on
@@ -121,9 +133,9 @@ bool PlainStepper::fp_find(const Config& c, Entry& en) {
   for (int k = 0; k < it->second.n; ++k) {
     const uint32_t sh = it->second.id[k];
     vals_.clear();
-    for (T key : fp_shapes_[sh]) vals_.push_back(semantics::value_of(d, c.s, key));
-    const FpSlot& fs = fp_[fp_hash(c.prog, sh, vals_) >> (64 - fp_bits_)];
-    if (fs.gen != fp_gen_ || fs.prog != c.prog || fs.shape != sh || fs.values != vals_ || !fs.valid.contains(now) ||
+    for (T key : fp_shapes_[sh]) vals_.push_back(semantics::value_in(d, fl, key));
+    const FpSlot& fs = fp_[fp_hash(prog, sh, vals_) >> (64 - fp_bits_)];
+    if (fs.gen != fp_gen_ || fs.prog != prog || fs.shape != sh || fs.values != vals_ || !fs.valid.contains(now) ||
         mag.compare(fs.mag) > 0)
       continue;
     ++it->second.hits;
@@ -134,7 +146,7 @@ bool PlainStepper::fp_find(const Config& c, Entry& en) {
     en.time_k = fs.time_k;
     en.n = fs.n;
     for (int i = 0; i < fs.n; ++i)
-      en.ch[i] = CachedChild{fs.ch[i].p, fs.ch[i].prog, semantics::fluents_with(d, c.s->fl, fs.ch[i].delta),
+      en.ch[i] = CachedChild{fs.ch[i].p, fs.ch[i].prog, semantics::fluents_with(d, fl, fs.ch[i].delta),
                              fs.ch[i].action};
     return true;
   }
@@ -245,6 +257,31 @@ Resolution PlainStepper::from_cache(const Entry& en, const Config& c) {
     }
     return r;
   }
+}
+
+Resolution PlainStepper::from_cache_fl(const Entry& en, semantics::Fluents fl, const Num& now) {
+  Resolution r;
+  r.kind = en.kind;
+  r.at = Config{en.at_prog, nullptr, nullptr, 0};
+  r.at_fl = fl;
+  switch (en.kind) {
+    case Resolution::Jump:
+      r.time = en.time_c.is_zero() ? en.time_k : en.time_c == Num(1) ? now + en.time_k : en.time_c * now + en.time_k;
+      break;
+    case Resolution::Step:
+      r.n = en.n;
+      for (int i = 0; i < en.n; ++i) {
+        const CachedChild& ch = en.ch[i];
+        r.ch[i] = Child{ch.p, Config{ch.prog, nullptr, nullptr, 0}, ch.action};
+        r.ch_fl[i] = ch.fl;
+      }
+      break;
+    case Resolution::Final:
+    case Resolution::Blocked:
+    case Resolution::Error:
+      break;
+  }
+  return r;
 }
 
 Resolution PlainStepper::resolve_miss(const Config& c, const Key& key, bool caching) {

@@ -63,6 +63,12 @@ struct Resolution {
   std::vector<T> printed;  // print(T) terms passed during the silent steps
   std::vector<uint32_t> notes;  // solve: decisions taken and solves begun during them (projection/solve.hpp)
   std::optional<semantics::RuntimeError> error;  // Error: a mistake in the program (at: where the run was)
+  // Set by Stepper::resolve_fl when it answered from a cache without
+  // making states: at.s and the children's states are null, their fluent
+  // parts are these (at's is at `time` for a Jump, else at the time
+  // resolved; the children's at that time).
+  semantics::Fluents at_fl = nullptr;
+  semantics::Fluents ch_fl[2] = {nullptr, nullptr};
 };
 
 // The resolution of a walk from configuration c (into r, which may hold
@@ -84,6 +90,13 @@ class Stepper {
   // Resolves silent steps of c (semantics::walk) and reports its next move;
   // a mistake in the program is an Error resolution.
   virtual Resolution resolve(const Config& c) = 0;
+  // resolve() of (prog, the state of fluent part fl at now, no aux, no
+  // steps). A stepper that can answer it from a cache without the state
+  // does, and makes no state for what it returns either (Resolution::at_fl;
+  // the exact driver keeps configurations as fluent parts).
+  virtual Resolution resolve_fl(T prog, semantics::Fluents fl, const Num& now) {
+    return resolve(Config{prog, semantics::state_at(fl, now), nullptr, 0});
+  }
   virtual semantics::Engine& engine() = 0;
   // Whether the driver may collect unused terms and states between time
   // points, marking only the configurations it holds (true when the stepper
@@ -137,6 +150,7 @@ class PlainStepper : public Stepper {
  public:
   explicit PlainStepper(semantics::Engine& e, bool relative = false) : e_(e), rel_(relative) {}
   Resolution resolve(const Config& c) override;
+  Resolution resolve_fl(T prog, semantics::Fluents fl, const Num& now) override;
   semantics::Engine& engine() override { return e_; }
   // Not with a belief set: bel(F) would cache young formulas in the Updater.
   bool collectable() const override { return e_.belief() == nullptr; }
@@ -230,7 +244,7 @@ class PlainStepper : public Stepper {
   static size_t fp_hash(T prog, uint32_t shape, const std::vector<T>& values);
   // The footprint entry that answers c (nullptr: none), its children's
   // fluents then built into `en`.
-  bool fp_find(const Config& c, Entry& en);
+  bool fp_find(T prog, semantics::Fluents fl, const Num& now, Entry& en);
   void fp_store(const Config& c, const Entry& en, const semantics::ReadLog& log);
   void fp_clear();
   std::unordered_map<T, Shapes> fp_shapes_of_;
@@ -247,6 +261,16 @@ class PlainStepper : public Stepper {
   Resolution resolve_absolute(const Config& c);
   // Kept out of line: the hit path's frame stays small.
   [[gnu::noinline]] Resolution from_cache(const Entry& en, const Config& c);
+  [[gnu::noinline]] Resolution from_cache_fl(const Entry& en, semantics::Fluents fl, const Num& now);
+  // The cache's answer for (prog, fl) at now, into last_ (nullptr: none).
+  bool find_cached(const Key& key, const Num& now);
+  // Relative arithmetic is exact: times that are not (doubles) or are huge
+  // go the absolute way.
+  static bool relative_time(const Num& now);
+  // A cache that does not pay (configurations that never come back, as in
+  // exact projection by class) is given up: resolutions are then only
+  // computed, still relative.
+  bool caching() const { return misses_ < 2048 || hits_ * 8 >= misses_; }
   [[gnu::noinline]] Resolution resolve_miss(const Config& c, const Key& key, bool caching);
   semantics::Engine& e_;
   bool rel_;

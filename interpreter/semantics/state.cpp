@@ -160,6 +160,8 @@ bool is_default_value(const domain::Domain& d, const std::pair<T, T>& e) {
 }
 }  // namespace
 
+T value_in(const domain::Domain& d, Fluents f, T key) { return lookup(d, f, key); }
+
 T value_of(const domain::Domain& d, State s, T key) {
   T v = lookup(d, s->fl, key);
   if (ReadLog* log = tl_read_log) [[unlikely]]

@@ -38,6 +38,9 @@ using State = const StateNode*;
 State make_state(const domain::Domain& d, Num start, std::vector<std::pair<T, T>> kv);
 // The value of fluent key `key` in `s`.
 T value_of(const domain::Domain& d, State s, T key);
+// The value of fluent key `key` in the fluent part `f` (not recorded in a
+// ReadLog: for the caches that answer without a state).
+T value_in(const domain::Domain& d, Fluents f, T key);
 // `s` with start = t.
 State with_start(State s, Num t);
 // The state of fluents `f` at time t.
