@@ -61,13 +61,17 @@ class SummaryCache {
   // The summary of (prog, fl) valid at `now`, or nullptr (valid until the
   // next store).
   const Summary<W>* find(T prog, semantics::Fluents fl, const Num& now) {
-    auto* e = map_.find(Key{prog, fl});
+    // The last key found answers again without a probe (the coin loop's one
+    // root is the same configuration every second).
+    auto* e = last_ && last_->first == Key{prog, fl} ? last_ : map_.find(Key{prog, fl});
     if (!e || !e->second.valid.contains(now)) return nullptr;
+    last_ = e;
     ++t_.hits;
     return &e->second;
   }
   void store(T prog, semantics::Fluents fl, Summary<W>&& s) {
     ++t_.builds;
+    last_ = nullptr;  // (the entries may move)
     // A cache that does not pay is given up; a full one starts again.
     if (t_.given_up()) {
       on_ = false;
@@ -99,6 +103,7 @@ class SummaryCache {
   // Open addressing over the summaries in insertion order (a lookup per
   // root of every time point).
   support::FlatMap<Key, Summary<W>, ProgFluentsHash> map_;
+  std::pair<Key, Summary<W>>* last_ = nullptr;  // the entry of the last find that answered
 };
 
 }  // namespace pg::projection
