@@ -231,32 +231,22 @@ void PlainStepper::fp_store(const Config& c, const Entry& en, const semantics::R
   }
 }
 
+// The entry's answer for c: from_cache_fl's, with the states it implies
+// made and c's aux and step count carried.
 Resolution PlainStepper::from_cache(const Entry& en, const Config& c) {
-  const Num& now = c.s->start;
-  {
-    Resolution r;
-    r.kind = en.kind;
-    r.at = Config{en.at_prog, c.s, c.aux, c.steps};
-    switch (en.kind) {
-      case Resolution::Jump:
-        r.time = en.time_c.is_zero() ? en.time_k : en.time_c == Num(1) ? now + en.time_k : en.time_c * now + en.time_k;
-        r.at.s = semantics::with_start(c.s, r.time);
-        break;
-      case Resolution::Step:
-        r.n = en.n;
-        for (int i = 0; i < en.n; ++i) {
-          const CachedChild& ch = en.ch[i];
-          State cs = ch.fl == c.s->fl ? c.s : semantics::state_at(ch.fl, now);
-          r.ch[i] = Child{ch.p, Config{ch.prog, cs, c.aux, c.steps}, ch.action};
-        }
-        break;
-      case Resolution::Final:
-      case Resolution::Blocked:
-      case Resolution::Error:
-        break;
-    }
-    return r;
+  Resolution r = from_cache_fl(en, c.s->fl, c.s->start);
+  r.at.s = r.kind == Resolution::Jump ? semantics::with_start(c.s, r.time) : c.s;
+  r.at.aux = c.aux;
+  r.at.steps = c.steps;
+  r.at_fl = nullptr;
+  for (int i = 0; i < r.n; ++i) {
+    Config& ch = r.ch[i].c;
+    ch.s = r.ch_fl[i] == c.s->fl ? c.s : semantics::state_at(r.ch_fl[i], c.s->start);
+    ch.aux = c.aux;
+    ch.steps = c.steps;
+    r.ch_fl[i] = nullptr;
   }
+  return r;
 }
 
 Resolution PlainStepper::from_cache_fl(const Entry& en, semantics::Fluents fl, const Num& now) {
