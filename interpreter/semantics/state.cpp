@@ -303,6 +303,11 @@ void mark(Fluents f) {
 
 bool dead(State s) { return tables().st.gen.young_id(s->id) && !s->marked; }
 
+void mark_from(const Num& t) {
+  for (const StateNode* s : tables().st.store.young)
+    if (!(s->start < t)) mark(s);
+}
+
 size_t sweep() {
   Shared& t = tables();
   if (!t.st.gen.is_open()) return 0;

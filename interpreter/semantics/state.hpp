@@ -107,6 +107,9 @@ size_t young_count();
 void mark(State s);
 // Marks a fluent part and the young terms in it.
 void mark(Fluents f);
+// Marks every young state whose start is t or later (a run's collection:
+// the states of its current time point and after, whoever holds them).
+void mark_from(const Num& t);
 bool dead(State s);
 size_t sweep();
 }  
