@@ -105,10 +105,75 @@ Belief<W> Updater<W>::make(std::vector<Entry<W>> es) {
   n.hash = h;
   auto it = table_.find(&n);
   if (it != table_.end()) return *it;
-  nodes_.push_back(std::move(n));
-  nodes_.back().id = static_cast<uint32_t>(nodes_.size());
-  table_.insert(&nodes_.back());
-  return &nodes_.back();
+  BeliefNode<W>* slot;
+  if (!free_.empty()) {
+    slot = free_.back();
+    free_.pop_back();
+    slot->entries.assign(n.entries.begin(), n.entries.end());
+    slot->hash = n.hash;
+  } else {
+    slot = &nodes_.emplace_back(std::move(n));
+  }
+  slot->id = ++next_id_;
+  table_.insert(slot);
+  if (slot->id >= young_from_) young_.push_back(slot);
+  return slot;
+}
+
+template <class W>
+void Updater<W>::gc_open() {
+  young_from_ = next_id_ + 1;
+  young_.clear();
+}
+
+template <class W>
+void Updater<W>::gc_close() {
+  young_from_ = kClosed;
+  young_.clear();
+}
+
+template <class W>
+void Updater<W>::gc_mark(Belief<W> b) {
+  if (!b || b->id < young_from_ || b->marked) return;
+  b->marked = true;
+  for (auto& en : b->entries) {
+    semantics::state_gc::mark(en.s);
+    ast::gc::mark(en.ll);
+  }
+}
+
+template <class W>
+void Updater<W>::gc_mark_from(const Num& t) {
+  for (const BeliefNode<W>* b : young_)
+    if (std::any_of(b->entries.begin(), b->entries.end(), [&](const Entry<W>& en) { return !(en.s->start < t); }))
+      gc_mark(b);
+}
+
+template <class W>
+size_t Updater<W>::gc_sweep() {
+  // The memos' keys and results may be about to be freed (and their
+  // addresses reused): emptied. A memo answer costs only time.
+  for (auto& sl : act_memo_) sl = Slot{};
+  for (auto& sl : obs_memo_) sl = Slot{};
+  std::erase_if(bel_cache_, [&](const auto& kv) {
+    auto* b = static_cast<const BeliefNode<W>*>(kv.first.first);
+    return (b->id >= young_from_ && !b->marked) || ast::gc::dead(kv.first.second);
+  });
+  size_t keep = 0, freed = 0;
+  for (BeliefNode<W>* b : young_) {
+    if (b->marked) {
+      b->marked = false;
+      young_[keep++] = b;
+      continue;
+    }
+    table_.erase(b);
+    b->entries.clear();
+    b->id = 0;
+    free_.push_back(b);
+    ++freed;
+  }
+  young_.resize(keep);
+  return freed;
 }
 
 template <class W>

@@ -30,7 +30,8 @@ template <class W>
 struct BeliefNode {
   std::vector<Entry<W>> entries;  // sorted by (state id, ll id); weights sum to 1
   size_t hash = 0;
-  uint32_t id = 0;
+  uint64_t id = 0;  // creation order (64 bits: never wraps however long a run collects)
+  mutable bool marked = false;  // kept, during a collection (gc_mark)
 };
 
 template <class W>
@@ -63,6 +64,21 @@ class Updater {
 
   // Builds an interned belief from raw (unnormalised, unmerged) entries; nullptr if empty.
   Belief<W> make(std::vector<Entry<W>> entries);
+
+  // Collection of the beliefs no longer used, alongside ast::gc and
+  // semantics::state_gc (a run's, online/run_collection.hpp): beliefs made
+  // while the scope is open are young; gc_mark keeps one (and marks its
+  // entries' states and programs); gc_sweep, after all marking and before
+  // the terms and states are swept, frees the young beliefs not marked,
+  // empties the act/observe memos and drops bel's answers about a freed
+  // belief or a formula about to be freed. Not in particle mode (the
+  // memos there are not caches: a resampling draws random numbers).
+  void gc_open();
+  void gc_close();
+  void gc_mark(Belief<W> b);
+  // gc_mark of every young belief with an entry at time t or later.
+  void gc_mark_from(const Num& t);
+  size_t gc_sweep();
 
   // Particle mode (run --particles N): whenever a belief has more than N
   // configurations it is resampled (systematic resampling) to at most N
@@ -104,6 +120,10 @@ class Updater {
   };
   std::unordered_set<const BeliefNode<W>*, Hash, Eq> table_;
   std::deque<BeliefNode<W>> nodes_;
+  std::vector<BeliefNode<W>*> free_;   // freed nodes, reused (with their entries' capacity)
+  std::vector<BeliefNode<W>*> young_;  // made while a collection scope is open
+  static constexpr uint64_t kClosed = UINT64_MAX;
+  uint64_t next_id_ = 0, young_from_ = kClosed;  // the first young id (kClosed: no scope)
   struct KeyHash {
     size_t operator()(const std::tuple<const void*, T, Num>& k) const {
       return std::hash<const void*>()(std::get<0>(k)) * 31 + std::hash<const void*>()(std::get<1>(k)) * 7 +

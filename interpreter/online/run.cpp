@@ -13,6 +13,7 @@
 #include "ast/printer.hpp"
 #include "online/env_message.hpp"
 #include "online/env_process.hpp"
+#include "online/run_collection.hpp"
 #include "projection/closed_loop.hpp"
 #include "projection/run_walker.hpp"
 #include "projection/sampling.hpp"
@@ -151,6 +152,7 @@ RunResult<W> run_sim(semantics::Engine& e, belief::Updater<W>& u, belief::Belief
   Num t0 = truth_state->start;
   projection::RunWalker run(st, std::nullopt, opt.max_steps);
   run.limit_configs(opt.max_configs, "run stopped");
+  RunCollection<W> collection(opt.particles || mentions_solve(e.domain(), prog) ? 0 : opt.collect_min, u, e);
   auto finish = [&](const char* status, const Config& at) {
     res.status = status;
     res.truth = at.s;
@@ -224,6 +226,7 @@ RunResult<W> run_sim(semantics::Engine& e, belief::Updater<W>& u, belief::Belief
             if (support::interrupt_signal()) continue;  // ends at the time reached, not at t
           }
           c = next;
+          collection.at_new_time(c);
           continue;
         }
         case projection::RunWalker::Kind::Step: {

@@ -32,6 +32,12 @@ struct RunOptions {
   std::optional<double> env_timeout;             // --env-timeout S: seconds of silence that end the run
   size_t particles = 0;                          // > 0: particle belief (--particles N)
   std::optional<uint64_t> max_configs;           // bounds solve's decision nodes and configurations
+  // run_sim frees the terms, states and beliefs the run no longer uses
+  // once this many young ones exist (online/run_collection.hpp; then
+  // whenever their number doubles); 0: never. `pgolog run` collects; the
+  // REPL does not (it keeps using the updater and the terms after a run).
+  // Tests set it small to collect at every time point.
+  size_t collect_min = 0;
 };
 
 // One observable event of a run.
