@@ -94,26 +94,30 @@ bool Updater<W>::normalise(std::vector<Entry<W>>& es, std::vector<Entry<W>>& ent
 
 template <class W>
 Belief<W> Updater<W>::make(std::vector<Entry<W>> es) {
-  BeliefNode<W> n;
-  if (!normalise(es, n.entries)) return nullptr;
+  return intern(es);
+}
+
+template <class W>
+Belief<W> Updater<W>::intern(std::vector<Entry<W>>& es) {
+  if (!normalise(es, probe_.entries)) return nullptr;
   size_t h = 1469598103934665603ull;
-  for (auto& e : n.entries) {
+  for (auto& e : probe_.entries) {
     h = (h ^ e.s->id) * 1099511628211ull;
     h = (h ^ e.ll->id) * 1099511628211ull;
     h = (h ^ support::weight_hash(e.w)) * 1099511628211ull;
   }
-  n.hash = h;
-  auto it = table_.find(&n);
+  probe_.hash = h;
+  auto it = table_.find(&probe_);
   if (it != table_.end()) return *it;
   BeliefNode<W>* slot;
   if (!free_.empty()) {
     slot = free_.back();
     free_.pop_back();
-    slot->entries.assign(n.entries.begin(), n.entries.end());
-    slot->hash = n.hash;
   } else {
-    slot = &nodes_.emplace_back(std::move(n));
+    slot = &nodes_.emplace_back();
   }
+  slot->entries.assign(probe_.entries.begin(), probe_.entries.end());
+  slot->hash = h;
   slot->id = ++next_id_;
   table_.insert(slot);
   if (slot->id >= young_from_) young_.push_back(slot);
@@ -199,16 +203,12 @@ struct NoBelief {
 
 template <class W>
 void Updater<W>::advance_entry(const Entry<W>& en, const Num& t, std::vector<Entry<W>>& out) {
-  struct Item {
-    T p;
-    State s;
-    W w;
-    semantics::InstantGuard guard;  // the run's configurations at its time point
-  };
-  std::vector<Item> stack{{en.ll, en.s, en.w, semantics::InstantGuard{false}}};
+  std::vector<AdvanceItem>& stack = stack_;
+  stack.clear();  // (a walk that threw left its items)
+  stack.push_back(AdvanceItem{en.ll, en.s, en.w, semantics::InstantGuard{false}});
   NoBelief no_belief(e_);
   while (!stack.empty()) {
-    Item it = std::move(stack.back());
+    AdvanceItem it = std::move(stack.back());
     stack.pop_back();
     for (;;) {
       semantics::Walk w = semantics::walk(e_, it.p, it.s);
@@ -234,7 +234,7 @@ void Updater<W>::advance_entry(const Entry<W>& en, const Num& t, std::vector<Ent
         break;
       }
       for (int i = tr.n; i-- > 0;) {
-        Item child{tr.br[i].prog, tr.br[i].s, it.w * support::weight_from<W>(tr.br[i].p), it.guard};
+        AdvanceItem child{tr.br[i].prog, tr.br[i].s, it.w * support::weight_from<W>(tr.br[i].p), it.guard};
         if (auto err = child.guard.step(e_, child.p, child.s, nullptr, it.s->start)) throw std::move(*err);
         stack.push_back(std::move(child));
       }
@@ -247,7 +247,7 @@ template <class W>
 Belief<W> Updater<W>::advance(Belief<W> b, const Num& t) {
   std::vector<Entry<W>> out;
   for (auto& en : b->entries) advance_entry(en, t, out);
-  return mark(make(std::move(out)), b);
+  return mark(intern(out), b);
 }
 
 template <class W>
@@ -279,13 +279,13 @@ Belief<W> Updater<W>::act(Belief<W> b, T g, const Num& t) {
   }
   Belief<W> a;
   const std::vector<Entry<W>>& entries = *advanced(b, t, a);
-  std::vector<Entry<W>> out;
-  out.reserve(entries.size());
+  std::vector<Entry<W>>& out = out_;
+  out.clear();
   const semantics::BeliefView* saved = e_.belief();
   e_.set_belief(nullptr);
   for (auto& en : entries) out.push_back(Entry<W>{e_.apply(g, en.s), en.ll, en.w});
   e_.set_belief(saved);
-  Belief<W> r = mark(make(std::move(out)), a ? a : b);
+  Belief<W> r = mark(intern(out), a ? a : b);
   if (slot) *slot = Slot{true, b, g, t, r};
   else act_cache_.emplace(key, r);
   return r;
@@ -310,7 +310,8 @@ std::optional<Belief<W>> Updater<W>::observe(Belief<W> b, T reply, const Num& t)
   }
   Belief<W> a;
   const std::vector<Entry<W>>& entries = *advanced(b, t, a);
-  std::vector<Entry<W>> out;
+  std::vector<Entry<W>>& out = out_;
+  out.clear();
   {
     NoBelief no_belief(e_);
     for (auto& en : entries) {
@@ -333,7 +334,7 @@ std::optional<Belief<W>> Updater<W>::observe(Belief<W> b, T reply, const Num& t)
                           " of the particles (about " + std::to_string(static_cast<long long>(eff)) + " of " +
                           std::to_string(particles_) + "); consider more --particles");
   }
-  Belief<W> r = mark(make(std::move(out)), a ? a : b);
+  Belief<W> r = mark(intern(out), a ? a : b);
   if (slot) *slot = Slot{true, b, reply, t, r};
   else obs_cache_.emplace(key, r);
   if (!r) return std::nullopt;

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "semantics/engine.hpp"
+#include "semantics/walk.hpp"
 #include "support/weight.hpp"
 
 namespace pg::belief {
@@ -99,7 +100,21 @@ class Updater {
   // (set into a) with particles, else the same entries not interned (a =
   // nullptr; valid until the next call).
   const std::vector<Entry<W>>* advanced(Belief<W> b, const Num& t, Belief<W>& a);
-  std::vector<Entry<W>> raw_, adv_;
+  // make() of es (which it reorders): normalised into probe_, copied into a
+  // node of its own only when no equal belief exists.
+  Belief<W> intern(std::vector<Entry<W>>& es);
+  struct AdvanceItem {
+    T p;
+    State s;
+    W w;
+    semantics::InstantGuard guard;  // the run's configurations at its time point
+  };
+  // Scratch space reused by every update (none of them is re-entered: the
+  // process models run without a belief): advance's entries and normalised
+  // ones, act's and observe's results, advance_entry's stack, make()'s probe.
+  std::vector<Entry<W>> raw_, adv_, out_;
+  std::vector<AdvanceItem> stack_;
+  BeliefNode<W> probe_;
   semantics::Engine& e_;
   size_t particles_ = 0;
   uint64_t rng_state_ = 1;

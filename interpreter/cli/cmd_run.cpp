@@ -131,7 +131,7 @@ int cmd_run(const std::vector<std::string>& args) {
   if (format != "text" && format != "json") return usage_error("run", "--format must be text or json");
   if (vm["world"].as<std::string>() != "sim") return usage_error("run", "--world must be sim (use --env COMMAND for an external world)");
   online::RunOptions ro;
-  ro.collect_min = 4096;
+  ro.collect_min = 1024;
   std::string clock = vm["clock"].as<std::string>();
   if (clock != "events") return usage_error("run", "--clock must be events (or use --tick DT / --realtime)");
   if (vm.count("tick") && vm.count("realtime")) return usage_error("run", "--tick and --realtime exclude each other");
