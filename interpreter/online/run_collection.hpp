@@ -66,7 +66,10 @@ class RunCollection {
     // earlier time points, which no later step of the run makes again.
     // Terms have no time: the run's program is what is kept of them.
     const support::Num& now = c.s->start;
+    // The run's own configuration is kept whatever its times say.
     ast::gc::mark(c.prog);
+    semantics::state_gc::mark(c.s);
+    u_.gc_mark(static_cast<belief::Belief<W>>(c.aux));
     semantics::state_gc::mark_from(now);
     u_.gc_mark_from(now);
     size_t freed = u_.gc_sweep();

@@ -262,16 +262,14 @@ class Wides {
     return t_->at(k.a >> 1);
   }
   T prog(const CKey& k) const { return k.wide() ? t_->at(k.a >> 1).prog : compact_prog(k); }
-  semantics::Fluents fl(const CKey& k) const { return k.wide() ? t_->at(k.a >> 1).s->fl : compact_fl(k); }
   // The deterministic order of a time point's roots: by the ids of the
   // fluent part (compact) or of the state (wide), the two kept apart.
   static uint64_t order_id(const CKey& k) {
     return k.wide() ? static_cast<State>(k.b)->id * 2 + 1 : compact_fl(k)->id * 2;
   }
-  void mark(Collection& gc, const CKey& k, const Num& t) const {
+  void mark(Collection& gc, const CKey& k) const {
     if (k.wide()) gc.mark(t_->at(k.a >> 1));
     else gc.mark(compact_prog(k), compact_fl(k));
-    (void)t;
   }
   void clear() {
     if (t_) t_->clear();
@@ -302,9 +300,8 @@ class NoWides {
   const Config& key(const Config& c, const Num&) const { return c; }
   const Config& config(const Config& k, const Num&) const { return k; }
   T prog(const Config& k) const { return k.prog; }
-  semantics::Fluents fl(const Config& k) const { return k.s->fl; }
   static uint64_t order_id(const Config& k) { return k.s->id; }
-  void mark(Collection& gc, const Config& k, const Num&) const { gc.mark(k); }
+  void mark(Collection& gc, const Config& k) const { gc.mark(k); }
   void clear() {}
   size_t bytes() const { return 0; }
   void swap(NoWides&) noexcept {}
@@ -331,9 +328,8 @@ class CBucket {
   Config config(const Key& k) const { return wides_.config(k, time_); }
   // Whether t is the bucket's time (its keys are relative to that).
   bool at_time(const Num& t) const { return t.identical(time_); }
-  semantics::Fluents fl(const Key& k) const { return wides_.fl(k); }
   void mark(Collection& gc) {
-    for (auto& [k, w] : map_) wides_.mark(gc, k, time_);
+    for (auto& [k, w] : map_) wides_.mark(gc, k);
   }
   T prog(const Key& k) const { return wides_.prog(k); }
   size_t size() const { return map_.size(); }
@@ -640,8 +636,8 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
         // distinct configurations, each reached first through one edge)
         // and its nodes are already in topological order.
         auto& [k, w] = bucket.entries()[0];
-        const Summary<W>* sm = Wd::is_wide(k) ? nullptr : summaries.find(Wd::compact_prog(k), Wd::compact_fl(k), now);
-        if (sm && bucket.at_time(now)) {
+        const bool compact = !Wd::is_wide(k) && bucket.at_time(now);
+        if (const Summary<W>* sm = compact ? summaries.find(Wd::compact_prog(k), Wd::compact_fl(k), now) : nullptr) {
           replay_alone(*sm, Wd::compact_fl(k), w, now);
           bucket.clear();
           continue;
@@ -798,7 +794,7 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
             n.colour = 1;
             // A compact configuration is resolved from its fluent part: a
             // cache's answer then makes no state (Resolution::at_fl).
-            const Key& ik = index.at(static_cast<size_t>(i));
+            const Key ik = index.at(static_cast<size_t>(i));  // (a copy: get() below may move the index)
             const bool by_fl = std::is_same_v<Wd, Wides> && !Wd::is_wide(ik);
             const Config key = by_fl ? Config{Wd::compact_prog(ik), nullptr, nullptr, 0} : wides.config(ik, now);
             Resolution res = by_fl ? st.resolve_fl(key.prog, Wd::compact_fl(ik), now) : st.resolve(key);
