@@ -269,8 +269,11 @@ class PlainStepper : public Stepper {
   static bool relative_time(const Num& now);
   // A cache that does not pay (configurations that never come back, as in
   // exact projection by class) is given up: resolutions are then only
-  // computed, still relative.
-  bool caching() const { return misses_ < 2048 || hits_ * 8 >= misses_; }
+  // computed, still relative. A root replayed from a whole-time-point
+  // summary counts as a hit: summaries are made of cached resolutions, and
+  // where they answer every root that comes back, the cache itself sees
+  // only the configurations that are new.
+  bool caching() const { return misses_ < 2048 || (hits_ + summary_tally.hits) * 8 >= misses_; }
   [[gnu::noinline]] Resolution resolve_miss(const Config& c, const Key& key, bool caching);
   semantics::Engine& e_;
   bool rel_;

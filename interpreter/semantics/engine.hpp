@@ -137,6 +137,9 @@ class Engine {
   const Validity& validity() const { return valid_; }
   // Marks what is being computed as valid at this time only.
   void depends_on_now() { valid_.point = true; }
+  // Keeps the validity within twice the magnitude of the time it is computed
+  // at (+ 2): where a double-mode bound needs the largest time it covers.
+  void cap_validity();
   // Whether t is a relative time '$now'(k).
   bool is_now(T t) const { return t->kind == ast::Kind::Compound && t->name == now_sym_ && t->arity == 1; }
   // The term '$now'(k).

@@ -31,12 +31,20 @@ void Validity::intersect(const Validity& o) {
 void Engine::begin_validity(const Num& now) {
   valid_now_ = now;
   valid_ = Validity{};
-  // Every resolution is kept to times of at most twice this magnitude: the
-  // tolerance of double-mode comparisons grows with the numbers compared.
-  Num mag = Num(2) * (now.sign() < 0 ? -now : now) + Num(2);
-  valid_.lo = -mag;
-  valid_.hi = mag;
+  // Every interval stays within the times relative mode covers (|now| below
+  // 10^12, PlainStepper::relative_time), with room for twice that.
+  static const Num kSpan(int64_t{1} << 41);
+  valid_.lo = -kSpan;
+  valid_.hi = kSpan;
   if (!now.exact()) valid_.point = true;
+}
+
+void Engine::cap_validity() {
+  const Num mag = Num(2) * (valid_now_.sign() < 0 ? -valid_now_ : valid_now_) + Num(2);
+  Validity cap;
+  cap.lo = -mag;
+  cap.hi = mag;
+  valid_.intersect(cap);
 }
 
 T Engine::now_term(const Num& k) {
@@ -134,29 +142,67 @@ int Engine::t_cmp(const TNum& a, const TNum& b, State s, bool tolerant) {
   };
   if (tolerant && !support::exact_arithmetic()) {
     // Double mode: the answer is the same wherever the two differ by more
-    // than (four times) the comparison's tolerance.
+    // than four times the comparison's tolerance, t * max(1, |x|, |y|) with
+    // x = a.c now + a.k, y = b.c now + b.k; that maximum is at most
+    // 1 + K + C |now| (C, K the larger coefficients).
     if (r == 0) {
       if (!(dc.is_zero() && dk.is_zero())) depends_on_now();
       return r;
     }
-    const double mag = std::max(std::fabs(valid_.lo.to_double()), std::fabs(valid_.hi.to_double()));
-    const double A = std::fabs(a.c.to_double()) * mag + std::fabs(a.k.to_double());
-    const double B = std::fabs(b.c.to_double()) * mag + std::fabs(b.k.to_double());
-    const double m = 4 * support::kCompareTolerance * std::max({1.0, A, B});
+    const double t4 = 4 * support::kCompareTolerance;
+    const double C = std::max(std::fabs(a.c.to_double()), std::fabs(b.c.to_double()));
+    const double K = std::max(std::fabs(a.k.to_double()), std::fabs(b.k.to_double()));
+    // A bound as an exact multiple of 2^-20 on the safe side (the cache
+    // compares exact numbers); false where it is out of range.
+    auto safe = [](double v, bool down, Num& out) {
+      const double scaled = std::ldexp(v, 20);
+      if (!(std::fabs(scaled) < 0x1p62)) return false;
+      out = Num::ratio(static_cast<int64_t>(down ? std::floor(scaled) : std::ceil(scaled)), int64_t{1} << 20);
+      return true;
+    };
+    const double adc = std::fabs(dc.to_double());
     if (dc.is_zero()) {
-      if (!(std::fabs(dk.to_double()) > m)) depends_on_now();
+      // The difference is dk at every time; the tolerance grows with |now|:
+      // |dk| > t4 (1 + K + C |now|) while |now| < (|dk| / t4 - 1 - K) / C
+      // (C > 0: a relative value is in it).
+      const double bound = (std::fabs(dk.to_double()) / t4 - 1 - K) / C;
+      Num hi, lo;
+      if (!(bound > 0) || !safe(bound, true, hi) || !safe(-bound, false, lo)) {
+        depends_on_now();
+        return r;
+      }
+      narrow(hi, true);
+      narrow(lo, false);
       return r;
     }
-    const double root = -dk.to_double() / dc.to_double(), w = m / std::fabs(dc.to_double());
+    const double root = -dk.to_double() / dc.to_double();
     const bool below = (r < 0) == (dc.sign() > 0);
-    // The bound as an exact multiple of 2^-20 on the safe side, so that the
-    // cache compares exact numbers.
-    const double scaled = std::ldexp(below ? root - w : root + w, 20);
-    if (!(std::fabs(scaled) < 0x1p62)) {
+    Num bound;
+    if (adc > 2 * t4 * C) {
+      // At distance d from the root on the answer's side the difference is
+      // |dc| d, the tolerance at most t4 (1 + K + C (|root| + d)): the
+      // answer holds for every d > w, on that whole side.
+      const double w = t4 * (1 + K + C * std::fabs(root)) / (adc - t4 * C);
+      if (safe(below ? root - w : root + w, below, bound)) {
+        narrow(bound, below);
+        return r;
+      }
       depends_on_now();
       return r;
     }
-    narrow(Num::ratio(static_cast<int64_t>(below ? std::floor(scaled) : std::ceil(scaled)), int64_t{1} << 20), below);
+    // Coefficients of now that differ by less than the tolerance itself: the
+    // answer is kept within twice the magnitude of now, with the tolerance
+    // at the interval's largest time.
+    cap_validity();
+    const double mag = std::max(std::fabs(valid_.lo.to_double()), std::fabs(valid_.hi.to_double()));
+    const double A = std::fabs(a.c.to_double()) * mag + std::fabs(a.k.to_double());
+    const double B = std::fabs(b.c.to_double()) * mag + std::fabs(b.k.to_double());
+    const double w = t4 * std::max({1.0, A, B}) / adc;
+    if (!safe(below ? root - w : root + w, below, bound)) {
+      depends_on_now();
+      return r;
+    }
+    narrow(bound, below);
     return r;
   }
   if (dc.is_zero()) return r;  // exact: the sign of dk whatever now is

@@ -96,8 +96,8 @@ TEST_CASE("reltime: the validity of a comparison with relative time", "[reltime]
   auto& e = w.eng();
   e.set_relative(true);
   {
-    // start < 10 at time 3 (exact arithmetic): holds for every now < 10
-    // (and at most twice the magnitude: |now| <= 8).
+    // start < 10 at time 3 (exact arithmetic): holds for every now < 10,
+    // however far below.
     support::set_exact_arithmetic(true);
     e.begin_validity(Num(3));
     CHECK(e.holds(term("start < 10"), w.s0(Num(3))));
@@ -105,8 +105,10 @@ TEST_CASE("reltime: the validity of a comparison with relative time", "[reltime]
     CHECK_FALSE(v.point);
     CHECK(v.contains(Num(3)));
     CHECK(v.contains(Num(8)));
-    CHECK_FALSE(v.contains(Num(9)));
-    CHECK_FALSE(v.contains(Num(-9)));
+    CHECK(v.contains(Num::ratio(19, 2)));
+    CHECK_FALSE(v.contains(Num(10)));
+    CHECK_FALSE(v.contains(Num(11)));
+    CHECK(v.contains(Num(-1000000)));
     // start = 3 holds only at 3.
     e.begin_validity(Num(3));
     CHECK(e.holds(term("start = 3"), w.s0(Num(3))));
@@ -127,6 +129,22 @@ TEST_CASE("reltime: the validity of a comparison with relative time", "[reltime]
     CHECK(v.contains(Num(3)));
     CHECK(v.contains(Num::ratio(3999, 1000)));
     CHECK_FALSE(v.contains(Num(4)));
+    // By hand: the answer holds while 4 - now > 4e-9 (1 + 4 + now), i.e.
+    // below 4 - 3.6e-8, rounded down to a multiple of 2^-20 (9.5e-7): the
+    // bound is 4 - 2^-20, and there is none below.
+    CHECK(v.contains(Num::ratio((int64_t{4} << 20) - 2, int64_t{1} << 20)));
+    CHECK_FALSE(v.contains(Num::ratio((int64_t{4} << 20) - 1, int64_t{1} << 20)));
+    CHECK(v.contains(Num(-1000000000)));
+    // start + 1 > start: the difference is 1 at every time, the tolerance
+    // 4e-9 (1 + 1 + |now|) reaches it at |now| = 2.5e8 - 2.
+    e.begin_validity(Num(3));
+    CHECK(e.holds(term("start + 1 > start"), w.s0(Num(3))));
+    const auto& u = e.validity();
+    CHECK_FALSE(u.point);
+    CHECK(u.contains(Num(249999997)));
+    CHECK(u.contains(Num(-249999997)));
+    CHECK_FALSE(u.contains(Num(249999999)));
+    CHECK_FALSE(u.contains(Num(-249999999)));
   }
   e.set_relative(false);
 }
