@@ -30,9 +30,12 @@ uint64_t peak_rss_kb() {
 
 namespace {
 
-void finish_stats(Stats& st, std::chrono::steady_clock::time_point t0) {
+// `rss`: whether to read the peak resident set (a file read: a projection
+// nested in a caller's scope, one per class of initial situations, leaves it
+// to the caller, which reads it once at the end).
+void finish_stats(Stats& st, std::chrono::steady_clock::time_point t0, bool rss = true) {
   st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  st.peak_rss_kb = peak_rss_kb();
+  if (rss) st.peak_rss_kb = peak_rss_kb();
   st.terms = ast::interned_count();
   st.states = semantics::interned_states();
 }
@@ -1029,7 +1032,7 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
     out.error_loc = e.loc;
     out.error_message = e.message;
   }
-  finish_stats(out.stats, t0);
+  finish_stats(out.stats, t0, !shared);
   return out;
 }
 

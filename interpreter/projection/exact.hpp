@@ -68,7 +68,8 @@ struct Start {
 class Collection;
 
 // Exact projection with merging. With `shared`, the collection of a caller
-// that projects several times in one scope (exact projection by class);
+// that projects several times in one scope (exact projection by class;
+// the caller then reads the peak resident set: stats.peak_rss_kb stays 0);
 // else one of its own.
 template <class W>
 Outcome<W> project_exact(Stepper& st, const std::vector<Start>& starts, const Limits& lim,

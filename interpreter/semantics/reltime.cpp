@@ -165,7 +165,10 @@ int Engine::t_cmp(const TNum& a, const TNum& b, State s, bool tolerant) {
       // The difference is dk at every time; the tolerance grows with |now|:
       // |dk| > t4 (1 + K + C |now|) while |now| < (|dk| / t4 - 1 - K) / C
       // (C > 0: a relative value is in it).
-      const double bound = (std::fabs(dk.to_double()) / t4 - 1 - K) / C;
+      // (A whole number where it can be, so that the interval's ends
+      // compare on the integer path.)
+      double bound = (std::fabs(dk.to_double()) / t4 - 1 - K) / C;
+      if (bound >= 2) bound = std::floor(bound);
       Num hi, lo;
       if (!(bound > 0) || !safe(bound, true, hi) || !safe(-bound, false, lo)) {
         depends_on_now();

@@ -135,14 +135,21 @@ TEST_CASE("reltime: the validity of a comparison with relative time", "[reltime]
     CHECK(v.contains(Num::ratio((int64_t{4} << 20) - 2, int64_t{1} << 20)));
     CHECK_FALSE(v.contains(Num::ratio((int64_t{4} << 20) - 1, int64_t{1} << 20)));
     CHECK(v.contains(Num(-1000000000)));
+    // start < 10^8 at 3: the tolerance at the bound is 4e-9 (1 + 10^8 +
+    // 10^8) = 0.8 (the constant and the time, each up to 10^8).
+    e.begin_validity(Num(3));
+    CHECK(e.holds(term("start < 100000000"), w.s0(Num(3))));
+    CHECK(e.validity().contains(Num::ratio(999999991, 10)));
+    CHECK_FALSE(e.validity().contains(Num::ratio(999999993, 10)));
     // start + 1 > start: the difference is 1 at every time, the tolerance
-    // 4e-9 (1 + 1 + |now|) reaches it at |now| = 2.5e8 - 2.
+    // 4e-9 (1 + 1 + |now|) reaches it at |now| = 2.5e8 - 2 (kept as a whole
+    // number, strictly).
     e.begin_validity(Num(3));
     CHECK(e.holds(term("start + 1 > start"), w.s0(Num(3))));
     const auto& u = e.validity();
     CHECK_FALSE(u.point);
-    CHECK(u.contains(Num(249999997)));
-    CHECK(u.contains(Num(-249999997)));
+    CHECK(u.contains(Num(249999990)));
+    CHECK(u.contains(Num(-249999990)));
     CHECK_FALSE(u.contains(Num(249999999)));
     CHECK_FALSE(u.contains(Num(-249999999)));
   }
