@@ -124,19 +124,12 @@ bool PlainStepper::fp_find(T prog, semantics::Fluents fl, const Num& now, Entry&
   auto it = fp_shapes_of_.find(prog);
   if (it == fp_shapes_of_.end() || !it->second.pays()) return false;
   const domain::Domain& d = e_.domain();
-  // A resolution holds within twice the magnitude of the time it was
-  // computed at (Engine::begin_validity): an entry from an earlier time would
-  // hand on a narrower interval than a walk now (and the summaries built on
-  // it would expire sooner), so only entries from times of at least this
-  // magnitude answer; a walk now replaces the others.
-  const Num mag = now.sign() < 0 ? -now : now;
   for (int k = 0; k < it->second.n; ++k) {
     const uint32_t sh = it->second.id[k];
     vals_.clear();
     for (T key : fp_shapes_[sh]) vals_.push_back(semantics::value_in(d, fl, key));
     const FpSlot& fs = fp_[fp_hash(prog, sh, vals_) >> (64 - fp_bits_)];
-    if (fs.gen != fp_gen_ || fs.prog != prog || fs.shape != sh || fs.values != vals_ || !fs.valid.contains(now) ||
-        mag.compare(fs.mag) > 0)
+    if (fs.gen != fp_gen_ || fs.prog != prog || fs.shape != sh || fs.values != vals_ || !fs.valid.contains(now))
       continue;
     ++it->second.hits;
     en.valid = fs.valid;
@@ -216,7 +209,6 @@ void PlainStepper::fp_store(const Config& c, const Entry& en, const semantics::R
   fs.gen = fp_gen_;
   fs.values = vals_;
   fs.valid = en.valid;
-  fs.mag = c.s->start.sign() < 0 ? -c.s->start : c.s->start;
   fs.kind = en.kind;
   fs.at_prog = en.at_prog;
   fs.time_c = en.time_c;

@@ -234,7 +234,6 @@ class PlainStepper : public Stepper {
     uint64_t gen = 0;
     std::vector<T> values;  // of the shape's keys, in order
     semantics::Validity valid;
-    Num mag;  // |the time it was computed at| (used no later: below)
     Resolution::Kind kind = Resolution::Final;
     T at_prog = nullptr;
     Num time_c, time_k;
