@@ -704,16 +704,19 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
       size_t nroots = nodes.size();
       // Roots whose summary holds now are replayed instead of expanded.
       hit.assign(nroots, nullptr);
+      bool all_hit = summaries.on();  // then no root is expanded, and none is summarised
       if (summaries.on())
         for (size_t r = 0; r < nroots; ++r) {
           const Key& c = index.at(r);
           if (!Wd::is_wide(c)) hit[r] = summaries.find(Wd::compact_prog(c), Wd::compact_fl(c), now);
+          all_hit = all_hit && hit[r];
         }
       // Depth-first expansion; a back edge is a loop that makes no progress in time.
       // With summaries: the interval over which each root's expansion is the
       // same (every resolution in it, and those of earlier roots where it
       // joins their expansion), and whether it is.
-      if (summaries.on()) {
+      const bool track_valid = summaries.on() && !all_hit;
+      if (track_valid) {
         racc.assign(nroots, wide);
         rok.assign(nroots, 0);
       }
@@ -782,9 +785,11 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
           for (size_t li = nl; li-- > 0;)
             if (reached_fresh[li]) order.push_back(lg[li]);
           ++out.stats.replayed;
-          rok[r] = 1;
-          racc[r] = sm.valid;
-          before_acc.intersect(sm.valid);
+          if (track_valid) {
+            rok[r] = 1;
+            racc[r] = sm.valid;
+            before_acc.intersect(sm.valid);
+          }
           continue;
         }
         const size_t dfs_start = nodes.size();
@@ -898,7 +903,7 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
           post_order(r, order);
         }
       }
-      if (keep_tc && summaries.on()) {
+      if (keep_tc && track_valid && summaries.on()) {
         // Summaries of the roots just expanded (last: a store may empty the
         // cache that `hit` points into).
         for (size_t r = 0; r < nroots; ++r) {
