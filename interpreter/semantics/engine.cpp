@@ -70,10 +70,27 @@ T Engine::expand_call(T call) {
   return body;
 }
 
+const std::vector<T>& Engine::quantifier_instances(T f, const std::vector<T>& elems) {
+  if (f == last_quant_) return *last_instances_;
+  if (quant_cache_.size() >= 4096 && quant_depth_ == 0) quant_cache_.clear();
+  auto [it, fresh] = quant_cache_.try_emplace(f);
+  if (fresh) {
+    const uint32_t var = f->arg(0)->arg(0)->name;
+    for (T e : elems) it->second.push_back(ast::subst1(f->arg(1), var, e));
+  }
+  last_quant_ = f;
+  last_instances_ = &it->second;  // (a node's value stays put)
+  return it->second;
+}
+
 void Engine::prune_dead() {
   auto dead = [](const auto& kv) { return ast::gc::dead(kv.first) || ast::gc::dead(kv.second); };
   std::erase_if(call_cache_, dead);
   std::erase_if(foreach_cache_, dead);
+  std::erase_if(quant_cache_, [](const auto& kv) {
+    return ast::gc::dead(kv.first) || std::any_of(kv.second.begin(), kv.second.end(), [](T t) { return ast::gc::dead(t); });
+  });
+  last_quant_ = nullptr;
   std::erase_if(shift_cache_, [](const auto& kv) { return ast::gc::dead(kv.first.prog) || ast::gc::dead(kv.second); });
   std::erase_if(prelude_cache_, [](const auto& kv) {
     return ast::gc::dead(kv.first.first) || (kv.first.second && ast::gc::dead(kv.first.second)) ||

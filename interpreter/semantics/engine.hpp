@@ -259,6 +259,14 @@ class Engine {
   // statements are located at the user's call.
   std::map<std::pair<T, T>, T> prelude_cache_;
   std::unordered_map<T, T> foreach_cache_;
+  // The instances of some/all(X : D, F) over a domain of the declarations,
+  // per quantified formula (a query is evaluated in every final state of a
+  // projection); the last one answered again without a probe.
+  const std::vector<T>& quantifier_instances(T f, const std::vector<T>& elems);
+  std::unordered_map<T, std::vector<T>> quant_cache_;
+  T last_quant_ = nullptr;
+  const std::vector<T>* last_instances_ = nullptr;
+  int quant_depth_ = 0;  // quantifiers whose instances are being read
 };
 
 }  // namespace pg::semantics

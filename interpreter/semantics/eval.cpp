@@ -274,14 +274,32 @@ bool Engine::holds_at(T f, State s, const TNum* start) {
                     ast::sym_name(b->name) + ")");
       }
       if (b->op != Op::Colon || !b->arg(0)->is_var()) fail(f, "expected some(X : Domain, F) in '" + show(f) + "'");
-      auto elems = d_.domain_elems(b->arg(1));
-      if (!elems) {
-        T dv = value_abs(b->arg(1), s, start);
-        elems = d_.domain_elems(dv);
-        if (!elems) fail(b->arg(1), "unknown domain '" + show(b->arg(1)) + "'");
+      if (f != last_quant_) {
+        auto elems = d_.domain_elems(b->arg(1));
+        if (elems) {
+          quantifier_instances(f, *elems);
+        } else {  // a domain computed in the state: instantiated each time
+          T dv = value_abs(b->arg(1), s, start);
+          elems = d_.domain_elems(dv);
+          if (!elems) fail(b->arg(1), "unknown domain '" + show(b->arg(1)) + "'");
+          for (T e : *elems) {
+            bool h = holds_at(ast::subst1(f->arg(1), b->arg(0)->name, e), s, start);
+            if (some && h) return true;
+            if (!some && !h) return false;
+          }
+          return !some;
+        }
       }
-      for (T e : *elems) {
-        bool h = holds_at(ast::subst1(f->arg(1), b->arg(0)->name, e), s, start);
+      // (holds_at of an instance may evaluate another quantifier: the
+      // instances are a node of quant_cache_'s, which stays put, and the
+      // cache is not emptied while one is being read.)
+      struct Reading {
+        int& depth;
+        explicit Reading(int& d) : depth(d) { ++depth; }
+        ~Reading() { --depth; }
+      } reading{quant_depth_};
+      for (T inst : *last_instances_) {
+        bool h = holds_at(inst, s, start);
         if (some && h) return true;
         if (!some && !h) return false;
       }

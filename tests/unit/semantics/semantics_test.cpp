@@ -481,3 +481,40 @@ initially(n, 3).
   CHECK_THROWS_AS(e.number_value(term("n / 0"), s), RuntimeError);  // division by zero
   CHECK_THROWS_AS(e.holds(term("bel(n = 3) > 0"), s), RuntimeError);  // no belief state
 }
+
+TEST_CASE("engine: nested quantifiers, their instances kept per formula", "[semantics][eval]") {
+  // r is a cycle a -> b -> c -> a: everyone has a successor and a
+  // predecessor, nobody is related to all three.
+  World w(R"pg(
+domain(d, [a, b, c]).
+fluent(r(d, d)).
+fluent(n, number).
+initially(r(a, b), true).
+initially(r(b, c), true).
+initially(r(c, a), [0.5 : true, 0.5 : false]).
+)pg");
+  REQUIRE(w.ok());
+  auto& e = w.eng();
+  auto init = e.initial_states();
+  REQUIRE(init.size() == 2);
+  for (int round = 0; round < 2; ++round) {  // (the second round reads the kept instances)
+    for (auto& [wt, s] : init) {
+      const bool cycle = e.holds(term("r(c, a)"), s);
+      CHECK(e.holds(term("all(X : d, some(Y : d, r(X, Y)))"), s) == cycle);      // c's successor is a
+      CHECK(e.holds(term("all(Y : d, some(X : d, r(X, Y)))"), s) == cycle);      // a's predecessor is c
+      CHECK_FALSE(e.holds(term("some(X : d, all(Y : d, r(X, Y)))"), s));
+      CHECK(e.holds(term("some(X : d, some(Y : d, r(X, Y) & r(Y, c)))"), s));   // a -> b -> c
+    }
+  }
+  // More quantified formulas than the engine keeps (4096), each with an
+  // inner one per element: the instances being read are not dropped while
+  // an inner formula is instantiated (ASan would see it).
+  State s = init[0].second;
+  const bool cycle = e.holds(term("r(c, a)"), s);
+  int agree = 0;
+  for (int k = 0; k < 5000; ++k) {
+    const std::string f = "all(X : d, some(Y : d, r(X, Y) v " + std::to_string(k) + " < 0))";
+    agree += e.holds(term(f.c_str()), s) == cycle;
+  }
+  CHECK(agree == 5000);
+}
