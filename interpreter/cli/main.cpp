@@ -1,6 +1,8 @@
-// pgolog: the command-line entry point. Runs the real work on a thread with
-// a large stack so that deeply nested programs give errors, not crashes.
+// pgolog: the command-line entry point. Runs the real work on a large stack
+// so that deeply nested programs give errors, not crashes.
 #include <pthread.h>
+#include <sys/mman.h>
+#include <ucontext.h>
 
 #include <cstring>
 #include <iostream>
@@ -79,14 +81,52 @@ void* thread_main(void* p) {
   return nullptr;
 }
 
+// The work runs on the main thread, switched to a stack of its own
+// (makecontext), rather than on a second thread: glibc's malloc serves a
+// second thread from an arena that grows a page at a time (an mprotect
+// call each), the main thread from the heap, which grows 128 KiB at a
+// time. Under AddressSanitizer, which does not follow switched stacks, and
+// if the stack cannot be mapped, a thread as before.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSwitchStacks = false;
+#elif defined(__has_feature)
+constexpr bool kSwitchStacks = !__has_feature(address_sanitizer);
+#else
+constexpr bool kSwitchStacks = true;
+#endif
+constexpr size_t kStack = size_t(1) << 30;  // 1 GiB, reserved lazily
+constexpr size_t kGuard = size_t(1) << 16;  // unmapped below it: an overflow faults
+
+ucontext_t g_main_ctx, g_work_ctx;
+Args* g_args = nullptr;
+
+void context_main() { thread_main(g_args); }
+
+bool run_on_own_stack(Args& a) {
+  if (!kSwitchStacks) return false;
+  void* mem = mmap(nullptr, kStack + kGuard, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE | MAP_STACK, -1, 0);
+  if (mem == MAP_FAILED) return false;
+  if (mprotect(mem, kGuard, PROT_NONE) != 0 || getcontext(&g_work_ctx) != 0) {
+    munmap(mem, kStack + kGuard);
+    return false;
+  }
+  g_work_ctx.uc_stack.ss_sp = static_cast<char*>(mem) + kGuard;
+  g_work_ctx.uc_stack.ss_size = kStack;
+  g_work_ctx.uc_link = &g_main_ctx;  // back here when context_main returns
+  g_args = &a;
+  makecontext(&g_work_ctx, context_main, 0);
+  return swapcontext(&g_main_ctx, &g_work_ctx) == 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   Args a;
   a.argv.assign(argv, argv + argc);
+  if (run_on_own_stack(a)) return a.rc;
   pthread_attr_t attr;
   pthread_attr_init(&attr);
-  pthread_attr_setstacksize(&attr, size_t(1) << 30);  // 1 GiB, reserved lazily
+  pthread_attr_setstacksize(&attr, kStack);
   pthread_t th;
   if (pthread_create(&th, &attr, thread_main, &a) != 0) {
     thread_main(&a);
