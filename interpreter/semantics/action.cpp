@@ -76,10 +76,8 @@ bool Engine::poss(T g, State s) {
 
 void Engine::effects(T eff, State s, std::vector<std::pair<T, T>>& upd) {
   if (eff->op == Op::Nil) return;
-  if (eff->op == Op::Cons) {
-    std::vector<T> el;
-    ast::list_elems(eff, el);
-    for (T e : el) effects(e, s, upd);
+  if (eff->op == Op::Cons) {  // each element in turn (an improper tail is ignored, as list_elems does)
+    for (T t = eff; t->op == Op::Cons; t = t->arg(1)) effects(t->arg(0), s, upd);
     return;
   }
   if (eff->op == Op::Assign) {
@@ -142,7 +140,8 @@ State Engine::apply(T g, State s) {
   std::vector<ast::Binding> b;
   for (uint32_t i = 0; i < g->arity; ++i)
     if (ad->head->arg(i)->is_var()) b.push_back({ad->head->arg(i)->name, g->arg(i)});
-  std::vector<std::pair<T, T>> upd;
+  std::vector<std::pair<T, T>>& upd = upd_;  // (effects never applies an action: not re-entered)
+  upd.clear();
   effects(ast::subst(ad->effects, b), s, upd);
   return with_updates(d_, s, upd);
 }

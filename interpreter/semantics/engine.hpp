@@ -256,6 +256,7 @@ class Engine {
   // statements are located at the user's call.
   std::map<std::pair<T, T>, T> prelude_cache_;
   std::unordered_map<T, T> foreach_cache_;
+  std::vector<std::pair<T, T>> upd_;  // apply's effects, reused
 };
 
 }  // namespace pg::semantics

@@ -224,7 +224,9 @@ State with_updates(const domain::Domain& d, State s, const std::vector<std::pair
   // The updates sorted by key, the last of equal keys winning; then merged
   // into the (sorted, default-free) entries of s in one pass. Only updated
   // entries can become defaults.
-  std::vector<std::pair<T, T>> up(updates);
+  // Scratch vectors of this thread (the hit path allocates nothing).
+  static thread_local std::vector<std::pair<T, T>> up, out;
+  up.assign(updates.begin(), updates.end());
   std::stable_sort(up.begin(), up.end(), key_less);
   size_t k = 0;
   for (size_t i = 0; i < up.size(); ++i) {
@@ -235,10 +237,9 @@ State with_updates(const domain::Domain& d, State s, const std::vector<std::pair
   if (ReadLog* log = tl_read_log) [[unlikely]]
     for (auto& u : up) log->reads.push_back({s, u.first, lookup(d, s->fl, u.first)});
   const auto& kv = s->fl->kv;
-  std::vector<std::pair<T, T>> out;
   merge_updates(d, kv, up, out);
   if (out == kv) return s;
-  return intern_state(intern_fluents(std::move(out)), s->start);
+  return intern_state(intern_fluents_of(out), s->start);
 }
 
 size_t interned_states() {
