@@ -7,6 +7,7 @@
 // term_collection.cpp, source locations in term_locations.cpp (the storage
 // that interning and collection share: term_table.hpp, internal).
 #pragma once
+#include <atomic>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -137,7 +138,16 @@ struct Names {
   Sym main, kernel, kernel_dispatch, bel, btest, some, all, withpol, solving, closed_loop;
   T t_nil, t_true, t_false, t_start, t_tosshead, t_tosstail;
 };
-const Names& names();
+namespace detail {
+// Set once names() is complete (the interning of its terms may ask for it before).
+extern std::atomic<const Names*> names_ready;
+const Names& names_slow();
+}  // namespace detail
+// Inline, one load once set: the engine reads it at nearly every step.
+inline const Names& names() {
+  if (const Names* n = detail::names_ready.load(std::memory_order_acquire)) return *n;
+  return detail::names_slow();
+}
 
 // Number of live interned nodes: created minus collected (for --stats).
 size_t interned_count();  

@@ -161,7 +161,9 @@ void detail::clear_small_cache() {
   if (small_cache) std::fill(small_cache.get(), small_cache.get() + small_size, SmallEntry{});
 }
 
-const Names& names() {
+std::atomic<const Names*> detail::names_ready{nullptr};
+
+const Names& detail::names_slow() {
   static const Names n = [] {
     Names r{};
     r.nil = sym("nil");
@@ -204,6 +206,7 @@ const Names& names() {
     full.t_start = atom(n.start);
     full.t_tosshead = atom(n.tosshead);
     full.t_tosstail = atom(n.tosstail);
+    names_ready.store(&full, std::memory_order_release);
   }
   return full;
 }
