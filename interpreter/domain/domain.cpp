@@ -35,13 +35,20 @@ void Domain::add_builtins() {
     f.type = ty;
     f.observable = true;
     f.builtin = true;
-    fluents[sig(f.name, arity)] = f;
+    declare_fluent(f);
   };
   add("start", 0, FluentType::Number);
   add("reg", 1, FluentType::Any);
 }
 
+void Domain::declare_fluent(const FluentDecl& f) {
+  fluents[sig(f.name, f.arity)] = f;
+  if (f.name >= fluent_names_.size()) fluent_names_.resize(f.name + 1);
+  fluent_names_[f.name] = true;
+}
+
 const FluentDecl* Domain::fluent(Sym name, uint32_t arity) const {
+  if (name >= fluent_names_.size() || !fluent_names_[name]) return nullptr;
   auto it = fluents.find(sig(name, arity));
   return it == fluents.end() ? nullptr : &it->second;
 }
@@ -287,7 +294,7 @@ struct Loader {
         redef("fluent '" + sig_text(fd.name, fd.arity) + "'", it->second.loc, loc, false);
         fd.observable = it->second.observable;
       }
-      d.fluents[k] = fd;
+      d.declare_fluent(fd);
       break;
     }
     case ClauseKind::Observable: {

@@ -110,6 +110,9 @@ class Domain {
   // Every clause read, in order (syntax kept for the checker).
   std::vector<std::unique_ptr<syntax::SynTerm>> clauses;
 
+  // Declares (or redeclares) a fluent: how every fluent enters `fluents`,
+  // so that fluent() can answer "not a fluent" from fluent_names_.
+  void declare_fluent(const FluentDecl& f);
   const FluentDecl* fluent(Sym name, uint32_t arity) const;
   const ActionDecl* action(Sym name, uint32_t arity) const;
   const ProcDecl* proc(Sym name, uint32_t arity) const;
@@ -125,6 +128,10 @@ class Domain {
  private:
   void add_builtins();
   T zero_ = nullptr;  // the number 0, interned once (the default of number fluents)
+  // By symbol: whether a fluent has this name. Most of what the engine asks
+  // fluent() about are constants and constructors (arguments of actions and
+  // fluent keys): this answers them without a probe of `fluents`.
+  std::vector<bool> fluent_names_;
 };
 
 // Options for loading.
