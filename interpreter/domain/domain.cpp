@@ -44,11 +44,18 @@ void Domain::add_builtins() {
 void Domain::declare_fluent(const FluentDecl& f) {
   fluents[sig(f.name, f.arity)] = f;
   if (f.name >= fluent_names_.size()) fluent_names_.resize(f.name + 1);
-  fluent_names_[f.name] = true;
+  NameInfo& n = fluent_names_[f.name];
+  if (n.count == 0 || (n.count == 1 && n.arity == f.arity)) {
+    n = NameInfo{1, f.arity, f.type};
+  } else {
+    n.count = 2;
+  }
 }
 
 const FluentDecl* Domain::fluent(Sym name, uint32_t arity) const {
-  if (name >= fluent_names_.size() || !fluent_names_[name]) return nullptr;
+  if (name >= fluent_names_.size()) return nullptr;
+  const NameInfo& n = fluent_names_[name];
+  if (n.count == 0 || (n.count == 1 && n.arity != arity)) return nullptr;
   auto it = fluents.find(sig(name, arity));
   return it == fluents.end() ? nullptr : &it->second;
 }
@@ -71,9 +78,17 @@ bool Domain::is_builtin_action(Sym name, uint32_t arity) const {
 
 T Domain::default_value(T key) const {
   const ast::Names& n = ast::names();
-  const FluentDecl* f = fluent(key->name, key->arity);
-  if (!f) return n.t_nil;
-  switch (f->type) {
+  FluentType type;
+  const NameInfo* info = key->name < fluent_names_.size() ? &fluent_names_[key->name] : nullptr;
+  if (info && info->count == 1) {
+    if (info->arity != key->arity) return n.t_nil;
+    type = info->type;
+  } else {
+    const FluentDecl* f = fluent(key->name, key->arity);
+    if (!f) return n.t_nil;
+    type = f->type;
+  }
+  switch (type) {
     case FluentType::Bool:
       return n.t_false;
     case FluentType::Number:

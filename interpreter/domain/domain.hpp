@@ -111,7 +111,7 @@ class Domain {
   std::vector<std::unique_ptr<syntax::SynTerm>> clauses;
 
   // Declares (or redeclares) a fluent: how every fluent enters `fluents`,
-  // so that fluent() can answer "not a fluent" from fluent_names_.
+  // so that fluent() and default_value() can answer from fluent_names_.
   void declare_fluent(const FluentDecl& f);
   const FluentDecl* fluent(Sym name, uint32_t arity) const;
   const ActionDecl* action(Sym name, uint32_t arity) const;
@@ -128,10 +128,17 @@ class Domain {
  private:
   void add_builtins();
   T zero_ = nullptr;  // the number 0, interned once (the default of number fluents)
-  // By symbol: whether a fluent has this name. Most of what the engine asks
+  // By symbol: the fluents of this name. Most of what the engine asks
   // fluent() about are constants and constructors (arguments of actions and
-  // fluent keys): this answers them without a probe of `fluents`.
-  std::vector<bool> fluent_names_;
+  // fluent keys), and default_value() needs only the type: both are
+  // answered without a probe of `fluents` unless several arities share
+  // the name.
+  struct NameInfo {
+    uint8_t count = 0;  // arities declared with this name: 0, 1, or 2 for several
+    uint32_t arity = 0;  // the one arity (count 1)
+    FluentType type = FluentType::Any;  // its type (count 1)
+  };
+  std::vector<NameInfo> fluent_names_;
 };
 
 // Options for loading.

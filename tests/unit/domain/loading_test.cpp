@@ -65,3 +65,37 @@ TEST_CASE("lowering: the structure of the syntax, located at its first character
   CHECK(t->op == ast::Op::Cons);
   CHECK(t->arg(1)->arg(0)->op == ast::Op::Prob);
 }
+
+TEST_CASE("loading: fluent() and default_value() by name and arity (one arity, several, redeclared, none)",
+          "[domain][loading][fluent_names]") {
+  domain::Domain d;
+  auto decl = [&](const char* name, uint32_t arity, domain::FluentType ty) {
+    domain::FluentDecl f;
+    f.name = ast::sym(name);
+    f.arity = arity;
+    f.type = ty;
+    d.declare_fluent(f);
+  };
+  decl("c", 0, domain::FluentType::Number);
+  decl("p", 0, domain::FluentType::Bool);
+  decl("p", 2, domain::FluentType::Number);  // a second arity of the same name
+  decl("r", 1, domain::FluentType::Bool);
+  decl("r", 1, domain::FluentType::Number);  // redeclared: the later type
+  const ast::Names& n = ast::names();
+  // By hand: c is a number (default 0), p a bool at arity 0 and a number at
+  // arity 2, nothing at arity 1; r(X) a number; a constant is no fluent.
+  CHECK(d.fluent(ast::sym("c"), 0));
+  CHECK_FALSE(d.fluent(ast::sym("c"), 1));
+  CHECK(d.default_value(term("c")) == term("0"));
+  CHECK(d.default_value(term("c(a)")) == n.t_nil);
+  CHECK(d.default_value(term("p")) == n.t_false);
+  CHECK(d.default_value(term("p(a, b)")) == term("0"));
+  CHECK_FALSE(d.fluent(ast::sym("p"), 1));
+  CHECK(d.default_value(term("p(a)")) == n.t_nil);
+  CHECK(d.fluent(ast::sym("r"), 1)->type == domain::FluentType::Number);
+  CHECK(d.default_value(term("r(a)")) == term("0"));
+  CHECK_FALSE(d.fluent(ast::sym("someConstantNobodyDeclared"), 0));
+  CHECK(d.default_value(term("someConstantNobodyDeclared")) == n.t_nil);
+  CHECK(d.fluent(ast::sym("start"), 0));  // the built-ins go the same way
+  CHECK(d.default_value(term("start")) == term("0"));
+}
