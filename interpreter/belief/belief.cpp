@@ -159,6 +159,7 @@ size_t Updater<W>::gc_sweep() {
   // addresses reused): emptied. A memo answer costs only time.
   for (auto& sl : act_memo_) sl = Slot{};
   for (auto& sl : obs_memo_) sl = Slot{};
+  for (auto& sl : advance_memo_) sl.s = nullptr;
   std::erase_if(bel_cache_, [&](const auto& kv) {
     auto* b = static_cast<const BeliefNode<W>*>(kv.first.first);
     return (b->id >= young_from_ && !b->marked) || ast::gc::dead(kv.first.second);
@@ -203,9 +204,37 @@ struct NoBelief {
 
 template <class W>
 void Updater<W>::advance_entry(const Entry<W>& en, const Num& t, std::vector<Entry<W>>& out) {
+  AdvanceSlot* slot = nullptr;  // none before the memo is used
+  if (++advances_ >= kAdvanceFrom) {
+    if (advance_memo_.empty()) advance_memo_.resize(size_t(1) << kAdvanceBits);
+    size_t h = (std::hash<const void*>()(en.s) * 31 + std::hash<const void*>()(en.ll) * 7 + t.hash()) * 0x9e3779b97f4a7c15ull;
+    slot = &advance_memo_[h >> (64 - kAdvanceBits)];
+    if (slot->s == en.s && slot->ll == en.ll && slot->t.identical(t)) {
+      for (const AdvancedTo& r : slot->results) {
+        W w = en.w;
+        for (uint32_t k = 0; k < r.n; ++k) w = w * slot->factors[r.first + k];
+        out.push_back(Entry<W>{r.s, r.p, w});
+      }
+      return;
+    }
+    slot->s = nullptr;  // filled only once the walk has ended without an error
+    slot->results.clear();
+    slot->factors.clear();
+  }
+  path_.clear();
+  auto finish = [&](const AdvanceItem& it) {  // a result: into `out` and the slot
+    State rs = semantics::with_start(it.s, t);
+    out.push_back(Entry<W>{rs, it.p, it.w});
+    if (!slot) return;
+    auto& fs = slot->factors;
+    uint32_t first = static_cast<uint32_t>(fs.size());
+    for (int32_t k = it.path; k >= 0; k = path_[static_cast<size_t>(k)].second) fs.push_back(path_[static_cast<size_t>(k)].first);
+    std::reverse(fs.begin() + first, fs.end());
+    slot->results.push_back(AdvancedTo{rs, it.p, first, static_cast<uint32_t>(fs.size()) - first});
+  };
   std::vector<AdvanceItem>& stack = stack_;
   stack.clear();  // (a walk that threw left its items)
-  stack.push_back(AdvanceItem{en.ll, en.s, en.w, semantics::InstantGuard{false}});
+  stack.push_back(AdvanceItem{en.ll, en.s, en.w, semantics::InstantGuard{false}, -1});
   NoBelief no_belief(e_);
   while (!stack.empty()) {
     AdvanceItem it = std::move(stack.back());
@@ -220,7 +249,7 @@ void Updater<W>::advance_entry(const Entry<W>& en, const Num& t, std::vector<Ent
                                                        "' is in a process model: only the controller's solve decides choices"};
       if (tr.kind == TurnKind::Done || tr.kind == TurnKind::Silent ||
           (tr.kind == TurnKind::Wait && (!tr.wake || t < *tr.wake))) {
-        out.push_back(Entry<W>{semantics::with_start(it.s, t), it.p, it.w});
+        finish(it);
         break;
       }
       if (tr.kind == TurnKind::Wait) {
@@ -230,16 +259,23 @@ void Updater<W>::advance_entry(const Entry<W>& en, const Num& t, std::vector<Ent
       }
       // Step: stop before a reply; otherwise execute (branching on prob).
       if (tr.n == 1 && tr.br[0].action && e_.is_reply(tr.br[0].action)) {
-        out.push_back(Entry<W>{semantics::with_start(it.s, t), it.p, it.w});
+        finish(it);
         break;
       }
       for (int i = tr.n; i-- > 0;) {
-        AdvanceItem child{tr.br[i].prog, tr.br[i].s, it.w * support::weight_from<W>(tr.br[i].p), it.guard};
+        W f = support::weight_from<W>(tr.br[i].p);
+        path_.emplace_back(f, it.path);
+        AdvanceItem child{tr.br[i].prog, tr.br[i].s, it.w * f, it.guard, static_cast<int32_t>(path_.size()) - 1};
         if (auto err = child.guard.step(e_, child.p, child.s, nullptr, it.s->start)) throw std::move(*err);
         stack.push_back(std::move(child));
       }
       break;
     }
+  }
+  if (slot) {
+    slot->s = en.s;
+    slot->ll = en.ll;
+    slot->t = t;
   }
 }
 

@@ -108,7 +108,34 @@ class Updater {
     State s;
     W w;
     semantics::InstantGuard guard;  // the run's configurations at its time point
+    int32_t path;  // its last branch in path_ (-1: none yet)
   };
+  // advance_entry's results memoised by (state, process model, time): the
+  // entries of the beliefs at one time point share their configurations
+  // (tiger: 46% of the advances). A result keeps the factors its weight was
+  // multiplied by, in order, so that a hit computes the same weight as the
+  // walk, bit for bit. Direct-mapped, as the act/observe memo, and used
+  // from the kAdvanceFrom-th advance on: a short projection (savePaint: 108
+  // advances, 8 repeated) would pay for the table and its vectors without
+  // being repaid.
+  struct AdvancedTo {
+    State s;
+    T p;
+    uint32_t first, n;  // its factors in the slot's factors
+  };
+  struct AdvanceSlot {
+    State s = nullptr;
+    T ll = nullptr;
+    Num t;
+    std::vector<AdvancedTo> results;
+    std::vector<W> factors;
+  };
+  static constexpr unsigned kAdvanceBits = 6;
+  static constexpr uint64_t kAdvanceFrom = 256;
+  uint64_t advances_ = 0;
+  std::vector<AdvanceSlot> advance_memo_;
+  // The branches taken during one advance_entry: (factor, previous branch).
+  std::vector<std::pair<W, int32_t>> path_;
   // Scratch space reused by every update (none of them is re-entered: the
   // process models run without a belief): advance's entries and normalised
   // ones, act's and observe's results, advance_entry's stack, make()'s probe.
