@@ -267,6 +267,7 @@ class Engine {
   T last_quant_ = nullptr;
   const std::vector<T>* last_instances_ = nullptr;
   int quant_depth_ = 0;  // quantifiers whose instances are being read
+  std::vector<std::pair<T, T>> upd_;  // apply's effects, reused
 };
 
 }  // namespace pg::semantics
