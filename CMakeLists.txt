@@ -31,6 +31,38 @@ if(PGOLOG_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# Profile-guided optimisation (issue 10; bench/README.md "Session 10"):
+# scripts/build.sh release builds an instrumented pgolog in build-pgo/
+# (PGOLOG_PGO=generate), runs scripts/pgo-train.sh with it, then builds
+# build/ with PGOLOG_PGO=use. The profile names are relative to each build
+# directory (-fprofile-prefix-path), so the two directories share one
+# profile. Only the code's layout and inlining change, never a result: the
+# same source, ISO C++ (no contraction into FMA), no -ffast-math.
+set(PGOLOG_PGO "off" CACHE STRING "profile-guided optimisation (GCC): off, generate or use")
+set(PGOLOG_PGO_DIR "" CACHE PATH "the directory of the training runs' profiles (PGOLOG_PGO generate or use)")
+if(NOT PGOLOG_PGO STREQUAL "off")
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    message(FATAL_ERROR "PGOLOG_PGO needs GCC")
+  endif()
+  if(NOT PGOLOG_PGO_DIR)
+    message(FATAL_ERROR "PGOLOG_PGO=${PGOLOG_PGO} needs PGOLOG_PGO_DIR")
+  endif()
+  if(PGOLOG_PGO STREQUAL "generate")
+    add_compile_options(-fprofile-generate=${PGOLOG_PGO_DIR} -fprofile-update=single
+                        -fprofile-prefix-path=${CMAKE_BINARY_DIR})
+    add_link_options(-fprofile-generate=${PGOLOG_PGO_DIR})
+  elseif(PGOLOG_PGO STREQUAL "use")
+    # Code no training run reached is optimised as without a profile
+    # (-fprofile-partial-training); sources without one (the tests) are
+    # compiled as usual; a profile older than its source is ignored.
+    add_compile_options(-fprofile-use=${PGOLOG_PGO_DIR} -fprofile-partial-training
+                        -fprofile-prefix-path=${CMAKE_BINARY_DIR} -Wno-missing-profile
+                        -Wno-coverage-mismatch)
+  else()
+    message(FATAL_ERROR "PGOLOG_PGO is off, generate or use, not '${PGOLOG_PGO}'")
+  endif()
+endif()
+
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # GCC 12 reports a false -Wrestrict inside libstdc++ string code (GCC bug 105329).
