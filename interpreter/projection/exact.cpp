@@ -44,15 +44,18 @@ struct NumLess {
   bool operator()(const Num& a, const Num& b) const { return a < b; }
 };
 
+// The ends' indices by configuration: flat tables, no allocation per end
+// (widgets 12: 531,441 finals, each a node of a std::unordered_map before).
+using EndIndex = support::FlatMap<Config, size_t, ConfigHash>;
+
 template <class W>
-void add_stuck(std::vector<EndConfig<W>>& v, std::unordered_map<Config, size_t, ConfigHash>& idx, const Config& c,
-               const W& w) {
+void add_stuck(std::vector<EndConfig<W>>& v, EndIndex& idx, const Config& c, const W& w) {
   Config k{c.prog, c.s, c.aux, 0};
-  auto [it, fresh] = idx.emplace(k, v.size());
+  auto [e, fresh] = idx.emplace(k, v.size());
   if (fresh)
     v.push_back(EndConfig<W>{k, w, false, c.s->start});
   else
-    v[it->second].w += w;
+    v[e->second].w += w;
 }
 
 template <class W>
@@ -66,16 +69,13 @@ void add_note(std::vector<std::pair<uint32_t, W>>& v, std::unordered_map<uint32_
 }
 
 template <class W>
-void add_end(std::vector<EndMass<W>>& v, std::unordered_map<Config, size_t, ConfigHash>& idx, const Config& c,
-             const W& w) {
+void add_end(std::vector<EndMass<W>>& v, EndIndex& idx, const Config& c, const W& w) {
   Config k{nullptr, c.s, c.aux, 0};
-  auto it = idx.find(k);
-  if (it == idx.end()) {
-    idx.emplace(k, v.size());
+  auto [e, fresh] = idx.emplace(k, v.size());
+  if (fresh)
     v.push_back(EndMass<W>{c.s, c.aux, w});
-  } else {
-    v[it->second].w += w;
-  }
+  else
+    v[e->second].w += w;
 }
 
 // The agenda of exact projection: the configurations of each later time
@@ -443,7 +443,7 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
   Agenda<Bucket> agenda;
   Bucket bucket;  // the time point being expanded
   auto bucket_at = [&](const Num& t) -> Bucket& { return agenda.at(t); };
-  std::unordered_map<Config, size_t, ConfigHash> fidx, bidx, sidx;
+  EndIndex fidx, bidx, sidx;
   out.explained = lim.explain;
   std::unordered_map<uint32_t, size_t> nidx;
   std::vector<std::pair<int, uint32_t>> noted;  // (node, note) of the time point being expanded
@@ -686,8 +686,10 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
         for (auto& k : sort_keys) sorted_roots.push_back(std::move(roots[k.idx]));
         std::move(sorted_roots.begin(), sorted_roots.end(), roots.begin());  // (a swap would trade capacities)
       }
-      auto get = [&](const Key& c) -> int {
-        auto [i, fresh] = index.insert(c);
+      // The index of configuration c, counted as found or merged; `h` its
+      // hash when known (a summary's node), else ~0.
+      auto get = [&](const Key& c, uint64_t h = ~uint64_t{0}) -> int {
+        auto [i, fresh] = index.insert_hashed(c, h != ~uint64_t{0} ? h : index.hash_of(c));
         if (fresh) {
           nodes.push_back(Node<W>{});
           ++out.stats.configurations;
@@ -717,7 +719,9 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
       // joins their expansion), and whether it is.
       const bool track_valid = summaries.on() && !all_hit;
       if (track_valid) {
-        racc.assign(nroots, wide);
+        // (racc[r] is set when root r is expanded, and read only for an
+        // expanded root: coin heads replays all but one of t + 1 roots)
+        if (racc.size() < nroots) racc.resize(nroots, wide);
         rok.assign(nroots, 0);
       }
       semantics::Validity before_acc = wide;
@@ -733,8 +737,12 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
           // propagate through it as through expanded ones.
           const Summary<W>& sm = *hit[r];
           const size_t nl = sm.nodes.size();
-          lg.assign(nl, -1);
-          reached_fresh.assign(nl, 0);
+          if (lg.size() < nl) {
+            lg.resize(nl);
+            reached_fresh.resize(nl);
+          }
+          std::fill_n(lg.begin(), nl, -1);  // (not assign: an out-of-line call per root)
+          std::fill_n(reached_fresh.begin(), nl, uint8_t{0});
           lg[0] = static_cast<int>(r);
           reached_fresh[0] = 1;
           nodes[r].colour = 2;
@@ -750,7 +758,7 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
                 const size_t c = static_cast<size_t>(L.child[k]);
                 const auto& C = sm.nodes[c];
                 const size_t before = nodes.size();
-                int j = get(Wd::make(C.prog, C.fl, now));
+                int j = std::is_same_v<Wd, Wides> ? get(Wd::make(C.prog, C.fl, now), C.h) : get(Wd::make(C.prog, C.fl, now));
                 ++out.stats.transitions;
                 nodes[g].child_idx[k] = j;
                 lg[c] = j;
@@ -785,15 +793,12 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
           for (size_t li = nl; li-- > 0;)
             if (reached_fresh[li]) order.push_back(lg[li]);
           ++out.stats.replayed;
-          if (track_valid) {
-            rok[r] = 1;
-            racc[r] = sm.valid;
-            before_acc.intersect(sm.valid);
-          }
+          if (track_valid) before_acc.intersect(sm.valid);  // (rok[r] stays 0: a replayed root is not stored again)
           continue;
         }
         const size_t dfs_start = nodes.size();
         bool joins = false, reuse_ok = summaries.on();
+        if (track_valid) racc[r] = wide;
         stack.push_back(static_cast<int>(r));
         while (!stack.empty()) {
           int i = stack.back();
@@ -934,6 +939,7 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
             auto& L = sm.nodes[li];
             L.prog = Wd::compact_prog(ck);
             L.fl = Wd::compact_fl(ck);
+            if constexpr (std::is_same_v<Wd, Wides>) L.h = index.hash_of(ck);
             L.kind = nd.kind;
             L.n = nd.n;
             if (nd.kind == Resolution::Step) {
@@ -1054,7 +1060,7 @@ template <class W>
 Outcome<W> project_naive(Stepper& st, const std::vector<Start>& starts, const Limits& lim) {
   auto t0 = std::chrono::steady_clock::now();
   Outcome<W> out;
-  std::unordered_map<Config, size_t, ConfigHash> fidx, bidx, sidx;
+  EndIndex fidx, bidx, sidx;
   out.explained = lim.explain;
   std::unordered_map<uint32_t, size_t> nidx;
   struct Item {

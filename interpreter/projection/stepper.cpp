@@ -121,8 +121,8 @@ size_t PlainStepper::fp_hash(T prog, uint32_t shape, const std::vector<T>& value
 }
 
 bool PlainStepper::fp_find(T prog, semantics::Fluents fl, const Num& now, Entry& en) {
-  auto it = fp_shapes_of_.find(prog);
-  if (it == fp_shapes_of_.end() || !it->second.pays()) return false;
+  auto* it = fp_shapes_of_.find(prog);
+  if (!it || !it->second.pays()) return false;
   const domain::Domain& d = e_.domain();
   for (int k = 0; k < it->second.n; ++k) {
     const uint32_t sh = it->second.id[k];
@@ -171,8 +171,8 @@ void PlainStepper::fp_store(const Config& c, const Entry& en, const semantics::R
     keys_.push_back(r.key);
     vals_.push_back(r.value);
   }
-  auto it = fp_shapes_of_.find(c.prog);
-  if (it == fp_shapes_of_.end()) {
+  auto* it = fp_shapes_of_.find(c.prog);
+  if (!it) {
     if (fp_shapes_of_.size() >= (size_t{1} << 16)) fp_clear();
     it = fp_shapes_of_.emplace(c.prog, Shapes{}).first;
   }

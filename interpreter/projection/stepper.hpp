@@ -8,6 +8,7 @@
 
 #include "semantics/engine.hpp"
 #include "semantics/walk.hpp"
+#include "support/flat_map.hpp"
 
 namespace pg::projection {
 
@@ -246,7 +247,7 @@ class PlainStepper : public Stepper {
   bool fp_find(T prog, semantics::Fluents fl, const Num& now, Entry& en);
   void fp_store(const Config& c, const Entry& en, const semantics::ReadLog& log);
   void fp_clear();
-  std::unordered_map<T, Shapes> fp_shapes_of_;
+  support::FlatMap<T, Shapes, std::hash<T>> fp_shapes_of_;  // (probed at every resolution: open addressing)
   std::vector<std::vector<T>> fp_shapes_;
   std::vector<FpSlot> fp_;
   unsigned fp_bits_ = 0;

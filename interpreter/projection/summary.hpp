@@ -27,11 +27,12 @@ namespace pg::projection {
 
 template <class W>
 struct Summary {
-  // 56 bytes in double mode: a time point reads every root's summary, and
+  // 64 bytes in double mode: a time point reads every root's summary, and
   // the summaries of a large time point do not all stay in the cache.
   struct Local {
     T prog = nullptr;
     semantics::Fluents fl = nullptr;
+    uint64_t h = 0;       // the hash of (prog, fl) in the driver's index (compact keys), made once at the store
     T at_prog = nullptr;  // Final/Blocked/Jump: the program at the end (Jump: after it, already shifted)
     std::conditional_t<std::is_same_v<W, double>, double, Num> p[2]{};  // Step: as the driver's nodes hold them
     int child[2] = {-1, -1};  // Step: the children; Jump: child[0] indexes wakes

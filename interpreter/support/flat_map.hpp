@@ -111,8 +111,10 @@ class FlatIndex {
 
   // The index of k, inserting it when absent; second: inserted. (Inline:
   // out of line, the key goes through memory on the replay's hot path.)
-  [[gnu::always_inline]] std::pair<int, bool> insert(const K& k) {
-    const uint64_t h = support::fmix64(Hash()(k));
+  [[gnu::always_inline]] std::pair<int, bool> insert(const K& k) { return insert_hashed(k, hash_of(k)); }
+  // The same with k's hash given (hash_of(k)): a time-point summary keeps
+  // its nodes' hashes.
+  [[gnu::always_inline]] std::pair<int, bool> insert_hashed(const K& k, uint64_t h) {
     const uint32_t tag = tag_of(h);
     size_t mask = slots_.size() - 1;
     size_t i = h & mask;
@@ -127,6 +129,7 @@ class FlatIndex {
     if (keys_.size() * 2 > slots_.size() || keys_.size() == kTaggedMax) rehash(slots_.size() * 2);
     return {static_cast<int>(keys_.size() - 1), true};
   }
+  static uint64_t hash_of(const K& k) { return support::fmix64(Hash()(k)); }
   // The index of k, or -1.
   int find(const K& k) const {
     const uint64_t h = support::fmix64(Hash()(k));
