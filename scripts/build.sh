@@ -20,7 +20,11 @@ case "$kind" in
       cmake --build build-pgo -j "$jobs" --target pgolog
       rm -rf "$prof"
       echo "-- training the profile-guided build (scripts/pgo-train.sh)"
-      scripts/pgo-train.sh build-pgo/pgolog
+      if ! scripts/pgo-train.sh build-pgo/pgolog; then
+        echo "scripts/build.sh: a training run of the profile-guided build failed (above);" >&2
+        echo "  PGOLOG_PGO=0 scripts/build.sh release builds without a profile" >&2
+        exit 1
+      fi
       flags+=(-DPGOLOG_PGO=use "-DPGOLOG_PGO_DIR=$prof")
     else
       flags+=(-DPGOLOG_PGO=off)

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The training runs of a profile-guided build (scripts/build.sh, docs/building.md
-# "Profile-guided optimisation"): what a user runs, at small sizes, with the
+# The training runs of a profile-guided build (scripts/build.sh, docs/architecture.md
+# "Building"): what a user runs, at small sizes, with the
 # instrumented pgolog given as $1. Each run's output is thrown away; a run
 # that fails stops the build (an instrumented binary that cannot project the
 # shipped examples is no binary to optimise from). About ten seconds.
