@@ -47,8 +47,10 @@ p project "$root/programs/tiger_solve.pg" --main tigerPlan
 p policy "$root/programs/tiger_solve.pg"
 
 # online execution: belief update over a run
-# (beside the original: it includes ../programs/shipreject.pg)
-sed 's/inspections < 1000/inspections < 300/' "$root/bench/inspect_long.pg" > "$root/bench/.pgo_inspect.pg"
-trap 'rm -rf "$tmp" "$root/bench/.pgo_inspect.pg"' EXIT
-p run "$root/bench/.pgo_inspect.pg" --main longInspect --seed 1 --truth fl=false --format json
+# (in a copy of the layout it includes ../programs/shipreject.pg from:
+# nothing is written into the source tree)
+mkdir -p "$tmp/bench" "$tmp/programs"
+cp "$root/programs/shipreject.pg" "$tmp/programs/"
+sed 's/inspections < 1000/inspections < 300/' "$root/bench/inspect_long.pg" > "$tmp/bench/inspect.pg"
+p run "$tmp/bench/inspect.pg" --main longInspect --seed 1 --truth fl=false --format json
 p run "$root/programs/shipreject.pg" --main savePaint --seed 1
