@@ -115,8 +115,10 @@ Resolution PlainStepper::resolve_fl(T prog, semantics::Fluents fl, const Num& no
 }
 
 size_t PlainStepper::fp_hash(T prog, uint32_t shape, const std::vector<T>& values) {
-  size_t h = reinterpret_cast<size_t>(prog) * 0x9e3779b97f4a7c15ull ^ shape;
-  for (T v : values) h = (h ^ reinterpret_cast<size_t>(v)) * 0xff51afd7ed558ccdull;
+  // (by ids, not addresses: the slot an entry takes must not change from run
+  // to run; see slot())
+  size_t h = prog->id * 0x9e3779b97f4a7c15ull ^ shape;
+  for (T v : values) h = (h ^ (v ? v->id : 0)) * 0xff51afd7ed558ccdull;
   return support::fmix64(h);
 }
 

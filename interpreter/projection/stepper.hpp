@@ -201,7 +201,14 @@ class PlainStepper : public Stepper {
     uint64_t gen = 0;
     Entry entry;
   };
-  Slot& slot(const Key& k) { return cache_[KeyHash()(k) * 0x9e3779b97f4a7c15ull >> (64 - cache_bits_)]; }
+  // Hashed by the terms' and fluent parts' ids, not their addresses: which
+  // resolutions share a slot decides what is resolved again and so what is
+  // interned and when a collection runs, which --stats prints; with
+  // addresses it changed from run to run (address-space randomisation).
+  Slot& slot(const Key& k) {
+    const uint64_t h = k.prog->id * 0x9e3779b97f4a7c15ull ^ (k.fl ? k.fl->id : 0) * 0xc2b2ae3d27d4eb4full;
+    return cache_[support::fmix64(h) >> (64 - cache_bits_)];
+  }
   void store(const Key& k, const Entry& en);
 
   // The footprint cache (docs/architecture.md, "Footprints"): a resolution
