@@ -277,6 +277,7 @@ class Wides {
   void clear() {
     if (t_) t_->clear();
   }
+  bool empty() const { return !t_ || t_->size() == 0; }
   size_t bytes() const { return t_ ? sizeof(*t_) + t_->bytes() : 0; }
   void swap(Wides& o) noexcept { t_.swap(o.t_); }
 
@@ -306,6 +307,7 @@ class NoWides {
   static uint64_t order_id(const Config& k) { return k.s->id; }
   void mark(Collection& gc, const Config& k) const { gc.mark(k); }
   void clear() {}
+  bool empty() const { return true; }
   size_t bytes() const { return 0; }
   void swap(NoWides&) noexcept {}
 };
@@ -492,7 +494,9 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
   // nodes reached from `root` through the children of Steps not cut by
   // --max-steps that are not stamped with stamp_gen yet (root must be:
   // it is stamped by the caller).
-  auto post_order = [&](size_t root, std::vector<int>& dst) {
+  // Nodes numbered below `lo` count as stamped (a root's own nodes: those
+  // its expansion found, numbered from `lo` on).
+  auto post_order = [&](size_t root, std::vector<int>& dst, size_t lo = 0) {
     dfs.clear();
     dfs.push_back(static_cast<int>(root) * 4);
     while (!dfs.empty()) {
@@ -501,7 +505,7 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
       if (nd.kind == Resolution::Step && !nd.cut && k < nd.n) {
         ++dfs.back();
         int j = nd.child_idx[k];
-        if (stamp[static_cast<size_t>(j)] != stamp_gen) {
+        if (static_cast<size_t>(j) >= lo && stamp[static_cast<size_t>(j)] != stamp_gen) {
           stamp[static_cast<size_t>(j)] = stamp_gen;
           dfs.push_back(j * 4);
         }
@@ -516,6 +520,32 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
   semantics::Validity wide;  // every time a resolution can hold at (they hold within 2|now| + 2)
   wide.lo = Num(-(int64_t{1} << 62));
   wide.hi = Num(int64_t{1} << 62);
+  // The last time point's graph, carried over (docs/architecture.md,
+  // "Carried time-point graphs"): when a time point's roots begin with the
+  // last one's, in the same order, and every one of those was replayed from
+  // its summary or expanded and summarised in its own turn (and no summary
+  // has been dropped since, and all of them still hold), then the time
+  // point would replay those roots into the very graph the last one built:
+  // the same configurations, children, probabilities, merges and
+  // post-order. The graph (nodes, index, ends, probabilities, order) is then
+  // kept: its weights are set to the new roots' and its ends' times moved to
+  // now, and only the roots that are new are expanded or replayed. Counted
+  // as the replays would count (configurations, transitions, merges, the
+  // summaries' hits), and with the same order of every addition, so that
+  // nothing printed changes (compact keys only: no wide configuration in it).
+  struct Carry {
+    bool ok = false;
+    bool reorder = false;  // the replays would reach a root taken later (the post-order rebuilt from the roots)
+    size_t nroots = 0;
+    uint64_t configurations = 0, merges = 0, transitions = 0, epoch = 0;
+    semantics::Validity acc;  // the roots' summaries' intervals, intersected
+  } carry;
+  size_t holes = 0;  // nodes of the carried graph taken out of it (their roots gone): colour 3
+  std::vector<uint8_t> keep;
+  std::vector<int> root_nodes;        // the time point's roots' nodes, in root order
+  std::vector<uint32_t> seg_at, seg_lo;  // per root: where its nodes begin in `order`, and its first own node
+  std::vector<uint8_t> on_own;        // per root: 1 replayed in its own turn, 2 expanded in its own turn and summarised
+  std::vector<int> seg_scratch;
   // The single root's replay: what the replay below and the propagation do
   // for it (the same configurations, transitions, merges, states interned in
   // the same order, weights added in the same order).
@@ -609,6 +639,7 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
     uint64_t tick = 0;
     while (!agenda.empty()) {
       if (gc.due(live_agenda)) {
+        carry.ok = false;
         nodes.clear();
         index.clear();
         wides.clear();
@@ -641,19 +672,13 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
         auto& [k, w] = bucket.entries()[0];
         const bool compact = !Wd::is_wide(k) && bucket.at_time(now);
         if (const Summary<W>* sm = compact ? summaries.find(Wd::compact_prog(k), Wd::compact_fl(k), now) : nullptr) {
+          carry.ok = false;
           replay_alone(*sm, Wd::compact_fl(k), w, now);
           bucket.clear();
           continue;
         }
       }
-      nodes.clear();
-      ends.clear();
-      end_tc.clear();
       const bool keep_tc = summaries.on();  // (for the whole time point: a store may turn summaries off)
-      index.clear();
-      wides.clear();
-      probs.clear();
-      order.clear();
       noted.clear();
       // Roots, in a deterministic order (by program/state ids).
       auto& roots = bucket.entries();
@@ -672,20 +697,92 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
         // The same order (the roots are distinct, so the keys are), sorted
         // on keys read once instead of through two pointers per comparison.
         sort_keys.clear();
+        bool one_key = true;  // one program and no step counts: the ids alone order them (they differ)
         for (size_t i = 0; i < roots.size(); ++i) {
           const Key& k = roots[i].first;
           sort_keys.push_back(RootKey{bucket.prog(k)->id, Wd::order_id(k), Wd::is_wide(k) ? bucket.config(k).steps : 0,
                                       static_cast<uint32_t>(i)});
+          one_key = one_key && sort_keys.back().prog == sort_keys[0].prog && sort_keys.back().steps == 0;
         }
-        std::sort(sort_keys.begin(), sort_keys.end(), [](const RootKey& a, const RootKey& b) {
-          if (a.prog != b.prog) return a.prog < b.prog;
-          if (a.s != b.s) return a.s < b.s;
-          return a.steps < b.steps;
-        });
+        if (one_key)
+          std::sort(sort_keys.begin(), sort_keys.end(), [](const RootKey& a, const RootKey& b) { return a.s < b.s; });
+        else
+          std::sort(sort_keys.begin(), sort_keys.end(), [](const RootKey& a, const RootKey& b) {
+            if (a.prog != b.prog) return a.prog < b.prog;
+            if (a.s != b.s) return a.s < b.s;
+            return a.steps < b.steps;
+          });
         sorted_roots.clear();
         for (auto& k : sort_keys) sorted_roots.push_back(std::move(roots[k.idx]));
         std::move(sorted_roots.begin(), sorted_roots.end(), roots.begin());  // (a swap would trade capacities)
       }
+      // The last time point's graph carried over, or a new one.
+      bool carried = false;
+      size_t absent = 0;  // the carried roots that are not roots now (their weight ran out)
+      if constexpr (std::is_same_v<Wd, Wides>) {
+        if (carry.ok && lim.carry_graphs && summaries.on() && summaries.epoch() == carry.epoch && bucket.at_time(now) &&
+            carry.acc.contains(now)) {
+          // The carried roots that are roots again, in their order (the same
+          // prefix, read in one pass; where one is missing, the rest through
+          // the index), then the new ones, none of them in the graph.
+          carried = true;
+          keep.assign(carry.nroots, 0);
+          size_t r = 0, j = 0;
+          for (; j < roots.size() && r < carry.nroots; ++j, ++r) {
+            const Key& k = roots[j].first;
+            if (Wd::is_wide(k)) {
+              carried = false;
+              break;
+            }
+            if (k == index.at(static_cast<size_t>(root_nodes[r]))) {
+              keep[r] = 1;
+              continue;
+            }
+            const int g = index.find(k);
+            if (g < 0) break;  // new roots from here on
+            while (r < carry.nroots && root_nodes[r] != g) ++r;
+            if (r == carry.nroots) {  // a configuration inside the graph (or a root out of order) is a root now
+              carried = false;
+              break;
+            }
+            keep[r] = 1;
+          }
+          const size_t kept = carried ? j : 0;
+          for (size_t k = j; k < roots.size() && carried; ++k)
+            carried = !Wd::is_wide(roots[k].first) && index.find(roots[k].first) < 0;
+          if (carried) absent = carry.nroots - kept;  // (their graph is taken out below)
+          if (absent * 2 > carry.nroots) carried = false;  // most of it gone: a new graph
+          if (absent) {
+            // The intervals of the roots left, intersected as their replays
+            // would intersect them (the new roots' expansions are valid
+            // within it).
+            carry.acc = wide;
+            for (size_t k = 0; k < kept && carried; ++k) {
+              const Summary<W>* sm = summaries.peek(Wd::compact_prog(roots[k].first), Wd::compact_fl(roots[k].first), now);
+              if (sm) carry.acc.intersect(sm->valid);
+              else carried = false;
+            }
+          }
+        }
+      }
+      const size_t first_root = carried ? carry.nroots - absent : 0;  // the roots expanded or replayed here
+      const size_t first_node = carried ? nodes.size() : 0;        // the nodes made here
+      const size_t first_end = carried ? ends.size() : 0;
+      if (!carried) {
+        nodes.clear();
+        ends.clear();
+        end_tc.clear();
+        index.clear();
+        wides.clear();
+        probs.clear();
+        order.clear();
+        root_nodes.clear();
+        holes = 0;
+      }
+      bool reached_later = false;  // (absent roots: whether a root left is reached from an earlier one)
+      carry.ok = false;
+      const uint64_t configurations0 = out.stats.configurations, merges0 = out.stats.merges,
+                     transitions0 = out.stats.transitions, epoch0 = summaries.epoch();
       // The index of configuration c, counted as found or merged; `h` its
       // hash when known (a summary's node), else ~0.
       auto get = [&](const Key& c, uint64_t h = ~uint64_t{0}) -> int {
@@ -699,20 +796,85 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
         }
         return i;
       };
-      for (auto& [c, w] : roots) {
-        int i = get(Wd::is_wide(c) || !bucket.at_time(now) ? wides.key(bucket.config(c), now) : c);
-        nodes[static_cast<size_t>(i)].w += w;
+      size_t nroots;
+      if (carried) {
+        // The graph as the replays of its roots would build it now.
+        // (Its ends' times are relative: see the propagation.)
+        for (auto& n : nodes) n.w = W{};
+        ++out.stats.carried;
+        if (absent) {
+          ++out.stats.carried_gone;
+          // The roots that are left, and the graph reached from them (in the
+          // post-order their replays would make); the rest is taken out.
+          size_t k = 0;
+          for (size_t r = 0; r < carry.nroots; ++r)
+            if (keep[r]) root_nodes[k++] = root_nodes[r];
+          root_nodes.resize(k);
+          if (stamp.size() < nodes.size()) stamp.resize(nodes.size(), 0);
+          ++stamp_gen;
+          order.clear();
+          for (size_t r = 0; r < k; ++r) {
+            const size_t rn = static_cast<size_t>(root_nodes[r]);
+            if (stamp[rn] == stamp_gen) {
+              reached_later = true;  // (a replay would reach it before its turn)
+              continue;
+            }
+            stamp[rn] = stamp_gen;
+            post_order(rn, order);
+          }
+          uint64_t edges = 0;
+          for (int g : order) {
+            const Node<W>& n = nodes[static_cast<size_t>(g)];
+            if (n.kind == Resolution::Step) edges += n.n;
+          }
+          for (size_t g = 0; g < nodes.size(); ++g) {
+            if (stamp[g] == stamp_gen || nodes[g].colour == 3) continue;
+            index.erase(g);
+            nodes[g].colour = 3;
+            ++holes;
+          }
+          // As the replays count: every configuration reached once, every
+          // other arrival at one (a root included) a merge.
+          out.stats.configurations += order.size();
+          out.stats.transitions += edges;
+          out.stats.merges += edges - (order.size() - k);
+
+        } else {
+          out.stats.configurations += carry.configurations;
+          out.stats.merges += carry.merges;
+          out.stats.transitions += carry.transitions;
+        }
+        const size_t nkept = carry.nroots - absent;
+        out.stats.replayed += nkept;
+        summaries.count_hits(nkept);
+        for (size_t r = 0; r < nkept; ++r) nodes[static_cast<size_t>(root_nodes[r])].w += roots[r].second;
+        root_nodes.resize(nkept);
+        for (size_t r = nkept; r < roots.size(); ++r) {
+          int i = get(roots[r].first);
+          root_nodes.push_back(i);
+          nodes[static_cast<size_t>(i)].w += roots[r].second;
+        }
+        nroots = roots.size();
+      } else {
+        for (auto& [c, w] : roots) {
+          int i = get(Wd::is_wide(c) || !bucket.at_time(now) ? wides.key(bucket.config(c), now) : c);
+          nodes[static_cast<size_t>(i)].w += w;
+        }
+        nroots = nodes.size();
+        for (size_t r = 0; r < nroots; ++r) root_nodes.push_back(static_cast<int>(r));
       }
-      size_t nroots = nodes.size();
       // Roots whose summary holds now are replayed instead of expanded.
       hit.assign(nroots, nullptr);
       bool all_hit = summaries.on();  // then no root is expanded, and none is summarised
       if (summaries.on())
-        for (size_t r = 0; r < nroots; ++r) {
-          const Key& c = index.at(r);
+        for (size_t r = first_root; r < nroots; ++r) {
+          const Key& c = index.at(static_cast<size_t>(root_nodes[r]));
           if (!Wd::is_wide(c)) hit[r] = summaries.find(Wd::compact_prog(c), Wd::compact_fl(c), now);
           all_hit = all_hit && hit[r];
         }
+      seg_at.assign(nroots + 1, 0);
+      seg_lo.assign(nroots, 0);
+      on_own.assign(nroots, 0);
       // Depth-first expansion; a back edge is a loop that makes no progress in time.
       // With summaries: the interval over which each root's expansion is the
       // same (every resolution in it, and those of earlier roots where it
@@ -724,11 +886,14 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
         if (racc.size() < nroots) racc.resize(nroots, wide);
         rok.assign(nroots, 0);
       }
-      semantics::Validity before_acc = wide;
+      semantics::Validity before_acc = carried ? carry.acc : wide;
       bool before_ok = true;
-      bool reorder = lim.rebuild_order;  // a replay reached a root taken later: the post-order is rebuilt
-      for (size_t r = 0; r < nroots; ++r) {
-        if (nodes[r].colour) continue;
+      // a replay reached a root taken later: the post-order is rebuilt
+      bool reorder = lim.rebuild_order || (carried && (absent ? reached_later : carry.reorder));
+      for (size_t r = first_root; r < nroots; ++r) {
+        const size_t rn = static_cast<size_t>(root_nodes[r]);
+        seg_at[r] = static_cast<uint32_t>(order.size());
+        if (nodes[rn].colour) continue;
         if (hit[r]) {
           // A replay: the summarised root's sub-graph goes through the index
           // as the expansion would add it (the same configurations,
@@ -743,9 +908,10 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
           }
           std::fill_n(lg.begin(), nl, -1);  // (not assign: an out-of-line call per root)
           std::fill_n(reached_fresh.begin(), nl, uint8_t{0});
-          lg[0] = static_cast<int>(r);
+          lg[0] = static_cast<int>(rn);
           reached_fresh[0] = 1;
-          nodes[r].colour = 2;
+          nodes[rn].colour = 2;
+          on_own[r] = 1;
           for (size_t li = 0; li < nl; ++li) {
             if (!reached_fresh[li]) continue;
             const auto& L = sm.nodes[li];
@@ -797,9 +963,10 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
           continue;
         }
         const size_t dfs_start = nodes.size();
+        seg_lo[r] = static_cast<uint32_t>(dfs_start);
         bool joins = false, reuse_ok = summaries.on();
         if (track_valid) racc[r] = wide;
-        stack.push_back(static_cast<int>(r));
+        stack.push_back(static_cast<int>(rn));
         while (!stack.empty()) {
           int i = stack.back();
           auto& n = nodes[static_cast<size_t>(i)];
@@ -903,9 +1070,10 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
         ++stamp_gen;
         order.clear();
         for (size_t r = 0; r < nroots; ++r) {
-          if (stamp[r] == stamp_gen) continue;
-          stamp[r] = stamp_gen;
-          post_order(r, order);
+          const size_t rn = static_cast<size_t>(root_nodes[r]);
+          if (stamp[rn] == stamp_gen) continue;
+          stamp[rn] = stamp_gen;
+          post_order(rn, order);
         }
       }
       if (keep_tc && track_valid && summaries.on()) {
@@ -913,15 +1081,16 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
         // cache that `hit` points into).
         for (size_t r = 0; r < nroots; ++r) {
           if (hit[r] || !rok[r] || !summaries.on()) continue;  // (a replayed root keeps its summary)
-          const Key& rk = index.at(r);
+          const size_t rn = static_cast<size_t>(root_nodes[r]);
+          const Key& rk = index.at(rn);
           if (Wd::is_wide(rk)) continue;
           // The sub-graph in topological order (reverse post-order).
           if (stamp.size() < nodes.size()) stamp.resize(nodes.size(), 0);
           if (local_of.size() < nodes.size()) local_of.resize(nodes.size(), -1);
           ++stamp_gen;
           topo.clear();
-          stamp[r] = stamp_gen;
-          post_order(r, topo);  // (no node is cut: summaries are off under --max-steps)
+          stamp[rn] = stamp_gen;
+          post_order(rn, topo);  // (no node is cut: summaries are off under --max-steps)
           std::reverse(topo.begin(), topo.end());
           Summary<W> sm;
           sm.valid = racc[r];
@@ -953,24 +1122,61 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
               if (nd.kind == Resolution::Jump) {
                 L.child[0] = static_cast<int>(sm.wakes.size());
                 const Num& tc = end_tc[static_cast<size_t>(nd.end())];
-                sm.wakes.push_back({tc, en.t - tc * now});
+                // (a carried end, joined from a new root, is relative already)
+                if (static_cast<size_t>(nd.end()) < first_end) sm.wakes.push_back({tc, en.t});
+                else sm.wakes.push_back({tc, en.t - tc * now});
               }
             }
           }
           if (!ok || sm.valid.point || !sm.valid.contains(now)) continue;
           summaries.store(Wd::compact_prog(rk), Wd::compact_fl(rk), std::move(sm));
+          if (nodes[rn].colour == 2 && seg_lo[r]) on_own[r] = 2;
         }
       }
-      if (nodes.size() + live_agenda > out.stats.peak_configurations) {
-        out.stats.peak_configurations = nodes.size() + live_agenda;
+      // Whether the next time point can carry this graph over: every root
+      // replayed or expanded and summarised in its own turn, no summary
+      // dropped, no wide configuration, nothing noted.
+      if constexpr (std::is_same_v<Wd, Wides>) {
+        bool can = summaries.on() && keep_tc && summaries.epoch() == epoch0 && !weigh && !lim.rebuild_order &&
+                   noted.empty() && wides.empty() && holes * 8 <= nodes.size();
+        // With nodes taken out, a new graph instead of one that outgrows the
+        // memory a new one would fit in (the nodes and the index's keys).
+        if (holes && nodes.size() + (nodes.size() - first_node) + 16 > nodes.capacity()) can = false;
+        for (size_t r = first_root; r < nroots && can; ++r) can = on_own[r] == 1 || (on_own[r] == 2 && !hit[r]);
+        // The next time point computes the wake times as a replay does
+        // (exact times only: below, each end's time is made relative).
+        for (size_t i = first_node; i < nodes.size() && can; ++i) {
+          const Node<W>& n = nodes[i];
+          if (n.kind == Resolution::Jump) {
+            const size_t e = static_cast<size_t>(n.end());
+            can = ends[e].t.exact() && end_tc[e].exact();
+          }
+        }
+        if (can) {
+          carry.ok = true;
+          carry.reorder = reorder;
+          carry.nroots = nroots;
+          carry.configurations = out.stats.configurations - configurations0;
+          carry.merges = out.stats.merges - merges0;
+          carry.transitions = out.stats.transitions - transitions0;
+          carry.epoch = summaries.epoch();
+          carry.acc = before_acc;
+        }
+      }
+      if (nodes.size() - holes + live_agenda > out.stats.peak_configurations) {
+        out.stats.peak_configurations = nodes.size() - holes + live_agenda;
         out.stats.peak_config_bytes = held_bytes();
       }
       // The configuration a final, blocked, jumping or cut node ends in.
+      // (A carried end, numbered below first_end: its time is relative, a
+      // final or blocked one's now.)
       auto end_config = [&](const Node<W>& n) {
         const End& en = ends[static_cast<size_t>(n.end())];
-        return wides.config(en.at, en.t);
+        return wides.config(en.at, static_cast<size_t>(n.end()) < first_end ? now : en.t);
       };
       // Propagate weights in topological order (reverse post-order).
+      Bucket* next_b = nullptr;  // the bucket of time next_t
+      Num next_t;
       for (size_t oi = order.size(); oi-- > 0;) {
         auto& n = nodes[static_cast<size_t>(order[oi])];
         if (support::is_zero(n.w)) continue;
@@ -991,19 +1197,34 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
             break;
           case Resolution::Jump: {
             ++out.stats.transitions;
-            const End& en = ends[static_cast<size_t>(n.end())];
-            if (lim.horizon && *lim.horizon < en.t) {
-              out.cut += n.w;
-              if (lim.explain) out.cut_ends.push_back(EndConfig<W>{shown(end_config(n)), n.w, true, now});
-              break;
-            }
-            auto [e, fresh] = bucket_at(en.t).emplace(wides, en.at, en.t, n.w);
-            if (!fresh) {
-              e->second += n.w;
-              ++out.stats.merges;
+            const size_t ei = static_cast<size_t>(n.end());
+            const End& en = ends[ei];
+            auto jump_to = [&](const Num& et) {
+              if (lim.horizon && *lim.horizon < et) {
+                out.cut += n.w;
+                if (lim.explain) out.cut_ends.push_back(EndConfig<W>{shown(end_config(n)), n.w, true, now});
+                return;
+              }
+              // (the last jump's bucket again: most jumps of a time point
+              // go to the same one, and nothing else touches the agenda here)
+              if (!next_b || !et.identical(next_t)) {
+                next_b = &bucket_at(et);
+                next_t = et;
+              }
+              auto [e, fresh] = next_b->emplace(wides, en.at, et, n.w);
+              if (!fresh) {
+                e->second += n.w;
+                ++out.stats.merges;
+              } else {
+                ++live_agenda;
+                if (weigh) extra_agenda += extra(wides.prog(en.at));
+              }
+            };
+            if (ei < first_end) {  // the wake time as the summary's replay makes it
+              const Num& tc = end_tc[ei];
+              jump_to(tc.is_zero() ? en.t : tc == Num(1) ? now + en.t : tc * now + en.t);
             } else {
-              ++live_agenda;
-              if (weigh) extra_agenda += extra(wides.prog(en.at));
+              jump_to(en.t);
             }
             break;
           }
@@ -1022,6 +1243,37 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
       }
       for (auto& [i, note] : noted)
         if (!support::is_zero(nodes[static_cast<size_t>(i)].w)) add_note(out.notes, nidx, note, nodes[static_cast<size_t>(i)].w);
+      if (carry.ok) {
+        // After the propagation (which follows this time point's own
+        // order): the new ends' wake times relative, as the carried ones
+        // are, and the post-order as the next time point's replays would
+        // make it: an expanded root's own nodes in the order of its summary
+        // (children in order) instead of the expansion's (children last
+        // first).
+        for (size_t i = first_node; i < nodes.size(); ++i)
+          if (nodes[i].kind == Resolution::Jump) {
+            End& en = ends[static_cast<size_t>(nodes[i].end())];
+            en.t = en.t - end_tc[static_cast<size_t>(nodes[i].end())] * now;
+          }
+        if (!carry.reorder) {
+          if (stamp.size() < nodes.size()) stamp.resize(nodes.size(), 0);
+          seg_at[nroots] = static_cast<uint32_t>(order.size());
+          for (size_t r = first_root; r < nroots && carry.ok; ++r) {
+            if (on_own[r] != 2) continue;
+            const size_t rn = static_cast<size_t>(root_nodes[r]);
+            ++stamp_gen;
+            stamp[rn] = stamp_gen;
+            seg_scratch.clear();
+            post_order(rn, seg_scratch, seg_lo[r]);
+            const size_t at = seg_at[r], len = (r + 1 < nroots ? seg_at[r + 1] : seg_at[nroots]) - at;
+            if (seg_scratch.size() != len) {
+              carry.ok = false;  // (not expected: the same nodes)
+              break;
+            }
+            std::copy(seg_scratch.begin(), seg_scratch.end(), order.begin() + static_cast<std::ptrdiff_t>(at));
+          }
+        }
+      }
       bucket.clear();
     }
     // A last collection, so that what the projection left behind does not

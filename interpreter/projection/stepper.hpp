@@ -307,6 +307,9 @@ struct Limits {
   // Tests: rebuild each time point's post-order from its roots, as when a
   // replay reaches a root not taken yet (projection/summary.hpp).
   bool rebuild_order = false;
+  // Tests: each time point builds its graph anew instead of carrying the
+  // last one's over (projection/exact.cpp, "Carried time-point graphs").
+  bool carry_graphs = true;
   // Called about every two seconds of a long exact projection with the model
   // time reached, the live configurations and the seconds so far.
   std::function<void(const Num& model_time, uint64_t live, double seconds)> on_progress;

@@ -77,9 +77,10 @@ class SummaryCache {
     if (t_.given_up()) {
       on_ = false;
       map_.clear();
+      ++epoch_;
       return;
     }
-    if (map_.size() >= kMaxEntries) map_.clear();
+    if (map_.size() >= kMaxEntries) map_.clear(), ++epoch_;
     auto [e, fresh] = map_.emplace(Key{prog, fl}, Summary<W>{});
     e->second = std::move(s);
     (void)fresh;
@@ -94,6 +95,17 @@ class SummaryCache {
       }
     }
   }
+  // What find would answer, without counting it.
+  const Summary<W>* peek(T prog, semantics::Fluents fl, const Num& now) {
+    auto* e = map_.find(Key{prog, fl});
+    return e && e->second.valid.contains(now) ? &e->second : nullptr;
+  }
+  // Counts n finds that answered without making them (the exact driver's
+  // carried graph: its roots' summaries are known to hold).
+  void count_hits(uint64_t n) { t_.hits += n; }
+  // Changes whenever summaries are dropped (the cache emptied or given up):
+  // a summary found before is then not found again.
+  uint64_t epoch() const { return epoch_; }
   uint64_t hits() const { return t_.hits; }
   uint64_t builds() const { return t_.builds; }
 
@@ -105,6 +117,7 @@ class SummaryCache {
   // root of every time point).
   support::FlatMap<Key, Summary<W>, ProgFluentsHash> map_;
   std::pair<Key, Summary<W>>* last_ = nullptr;  // the entry of the last find that answered
+  uint64_t epoch_ = 0;
 };
 
 }  // namespace pg::projection

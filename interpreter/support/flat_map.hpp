@@ -143,7 +143,29 @@ class FlatIndex {
   }
   const K& at(size_t i) const { return keys_[i]; }
   size_t size() const { return keys_.size(); }
+  // Takes entry i out of the table: find() no longer answers it and an
+  // insert of its key makes a new entry; at(i) and the others' numbers stay.
+  void erase(size_t i) {
+    const size_t mask = slots_.size() - 1;
+    size_t hole = hash_of(keys_[i]) & mask;
+    while ((slots_[hole] & idx_mask_) != i + 1) hole = (hole + 1) & mask;
+    // Backward-shift deletion: an entry after the hole moves into it unless
+    // its home slot lies after the hole (the probe sequences stay unbroken).
+    for (size_t j = (hole + 1) & mask;; j = (j + 1) & mask) {
+      const uint32_t e = slots_[j];
+      if (e == 0) break;
+      const size_t home = hash_of(keys_[(e & idx_mask_) - 1]) & mask;
+      if (((j - home) & mask) >= ((j - hole) & mask)) {
+        slots_[hole] = e;
+        hole = j;
+      }
+    }
+    slots_[hole] = 0;
+    if (erased_.size() < keys_.size()) erased_.resize(keys_.size(), 0);
+    erased_[i] = 1;
+  }
   void clear() {
+    erased_.clear();
     clear_table(keys_, slots_);
     if (idx_mask_ != kTaggedMask) {  // the slots were zeroed or reallocated: tags again
       idx_mask_ = kTaggedMask;
@@ -161,6 +183,7 @@ class FlatIndex {
     slots_.assign(cap, 0);
     size_t mask = cap - 1;
     for (size_t e = 0; e < keys_.size(); ++e) {
+      if (e < erased_.size() && erased_[e]) continue;
       const uint64_t h = support::fmix64(Hash()(keys_[e]));
       size_t i = h & mask;
       while (slots_[i]) i = (i + 1) & mask;
@@ -169,6 +192,7 @@ class FlatIndex {
   }
   std::vector<K> keys_;
   std::vector<uint32_t> slots_;
+  std::vector<uint8_t> erased_;  // (only after an erase)
   uint32_t idx_mask_ = kTaggedMask;
 };
 
