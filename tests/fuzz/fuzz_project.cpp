@@ -3,7 +3,8 @@
 // initial situations (at most 500), as pgolog project does: merged, in
 // relative time, through the resolution cache (docs/architecture.md); one
 // that no limit cut is projected again through the summaries and by the
-// absolute engine, and the three must agree.
+// absolute engine, and the three must agree; and without --max-configs,
+// carrying time-point graphs over and not, which must agree bit for bit.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -80,6 +81,31 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
           std::fprintf(stderr, "fuzz_project: relative and absolute projections differ: final %.17g/%.17g blocked %.17g/%.17g finals %zu/%zu error %d/%d %s\n",
                        o2.final, o3.final, o2.blocked, o3.blocked, o2.finals.size(), o3.finals.size(), o2.error, o3.error,
                        o3.error_message.c_str());
+          std::abort();
+        }
+        // Without --max-configs (which keeps the driver from carrying a time
+        // point's graph over to the next, projection/exact.cpp): it explores
+        // the same runs, and carried or built anew, the graph must give the
+        // same doubles, bit for bit, and the same counts.
+        projection::Limits l4 = l2;
+        l4.max_configs.reset();
+        projection::Limits l5 = l4;
+        l5.carry_graphs = false;
+        semantics::Engine e4(d), e5(d);
+        projection::PlainStepper st4(e4, /*relative=*/true), st5(e5, /*relative=*/true);
+        auto o4 = projection::project_exact<double>(st4, starts, l4);
+        auto o5 = projection::project_exact<double>(st5, starts, l5);
+        bool same45 = o4.error == o5.error && o4.final == o5.final && o4.blocked == o5.blocked && o4.cut == o5.cut &&
+                      o4.finals.size() == o5.finals.size() && o4.stats.configurations == o5.stats.configurations &&
+                      o4.stats.transitions == o5.stats.transitions && o4.stats.merges == o5.stats.merges &&
+                      o4.stats.peak_configurations == o5.stats.peak_configurations;
+        for (size_t i = 0; same45 && i < o4.finals.size(); ++i)
+          same45 = o4.finals[i].s == o5.finals[i].s && o4.finals[i].w == o5.finals[i].w;
+        if (!same45) {
+          std::fprintf(stderr, "fuzz_project: carried and new graphs differ: final %.17g/%.17g blocked %.17g/%.17g configurations %llu/%llu (carried %llu) error %d/%d %s\n",
+                       o4.final, o5.final, o4.blocked, o5.blocked, (unsigned long long)o4.stats.configurations,
+                       (unsigned long long)o5.stats.configurations, (unsigned long long)o4.stats.carried, o4.error, o5.error,
+                       o5.error_message.c_str());
           std::abort();
         }
       }
