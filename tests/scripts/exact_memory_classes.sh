@@ -20,7 +20,7 @@ exec python3 - "$PGOLOG" <<'PY'
 import json, math, os, subprocess, sys, tempfile
 from fractions import Fraction
 sys.path.insert(0, "tests/scripts")
-from checks import ok, finish
+from checks import ok, finish, widgets_program
 
 pg = sys.argv[1]
 d = tempfile.mkdtemp()
@@ -36,12 +36,7 @@ def query(doc, name):
     return next(q for q in doc["queries"] if q["name"] == name)
 
 n = 10
-src = open("bench/widgets20.pg").read()
-lines = [l for l in src.splitlines() if not l.startswith("initially(") and not l.startswith("domain(widget")]
-lines.insert(0, "domain(widget, [" + ", ".join(f"w{i}" for i in range(1, n + 1)) + "]).")
-lines += [f"initially(fl(w{i}), [0.3 : true, 0.7 : false])." for i in range(1, n + 1)]
-w10 = os.path.join(d, "widgets10.pg")
-open(w10, "w").write("\n".join(lines) + "\n")
+w10 = widgets_program(n)
 
 all_detected = Fraction(97, 100) ** n
 detected = Fraction(27, 10)

@@ -14,9 +14,9 @@ set -u
 PGOLOG=${1:?usage: exact_threads_identical.sh PATH/TO/pgolog}
 export NO_COLOR=1
 exec python3 - "$PGOLOG" <<'PY'
-import json, os, subprocess, sys, tempfile
+import json, subprocess, sys
 sys.path.insert(0, "tests/scripts")
-from checks import ok, finish
+from checks import ok, finish, widgets_program
 
 pg = sys.argv[1]
 
@@ -28,14 +28,7 @@ def queries(args):
     # repr of the printed floats
     return [(q["name"], repr(q["value"])) for q in doc["queries"]] + [("final", repr(doc["final"]))], ""
 
-src = open("bench/widgets20.pg").read()
-lines = [l for l in src.splitlines() if not l.startswith("initially(") and not l.startswith("domain(widget")]
-n = 8
-lines.insert(0, "domain(widget, [" + ", ".join(f"w{i}" for i in range(1, n + 1)) + "]).")
-lines += [f"initially(fl(w{i}), [0.3 : true, 0.7 : false])." for i in range(1, n + 1)]
-d = tempfile.mkdtemp()
-w8 = os.path.join(d, "widgets8.pg")
-open(w8, "w").write("\n".join(lines) + "\n")
+w8 = widgets_program(8)
 
 for name, args, check in (
         ("widgets N=8", [w8], ("allDetected", 0.97 ** 8, 1e-9)),

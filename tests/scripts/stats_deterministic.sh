@@ -15,9 +15,9 @@ set -u
 PGOLOG=${1:?usage: stats_deterministic.sh PATH/TO/pgolog}
 export NO_COLOR=1
 exec python3 - "$PGOLOG" <<'PY'
-import json, os, subprocess, sys, tempfile
+import json, subprocess, sys
 sys.path.insert(0, "tests/scripts")
-from checks import ok, finish
+from checks import ok, finish, widgets_program
 
 pg = sys.argv[1]
 MEASURED = {"seconds", "peak_memory_kb"}
@@ -28,14 +28,7 @@ def run(args):
         return None, p.stderr
     return json.loads(p.stdout), ""
 
-src = open("bench/widgets20.pg").read()
-lines = [l for l in src.splitlines() if not l.startswith("initially(") and not l.startswith("domain(widget")]
-n = 10
-lines.insert(0, "domain(widget, [" + ", ".join(f"w{i}" for i in range(1, n + 1)) + "]).")
-lines += [f"initially(fl(w{i}), [0.3 : true, 0.7 : false])." for i in range(1, n + 1)]
-d = tempfile.mkdtemp()
-w10 = os.path.join(d, "widgets10.pg")
-open(w10, "w").write("\n".join(lines) + "\n")
+w10 = widgets_program(10)
 
 for name, args, check in (
         ("widgets N=10", [w10], ("allDetected", 0.97 ** 10, 1e-9)),

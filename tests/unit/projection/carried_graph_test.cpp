@@ -43,6 +43,20 @@ projection::Outcome<W> project(World& w, bool carry) {
   return projection::project_exact<W>(st, starts_for(w, term("main")), lim);
 }
 
+// The projection with the carried graphs and without.
+template <class W>
+struct OnOff {
+  projection::Outcome<W> on, off;
+};
+template <class W>
+OnOff<W> both(World& w) {
+  OnOff<W> r{project<W>(w, true), project<W>(w, false)};
+  REQUIRE_FALSE(r.on.error);
+  REQUIRE_FALSE(r.off.error);
+  CHECK(r.off.stats.carried == 0);
+  return r;
+}
+
 template <class W>
 void same_counts(const projection::Outcome<W>& a, const projection::Outcome<W>& b) {
   CHECK(a.stats.configurations == b.stats.configurations);
@@ -60,14 +74,10 @@ TEST_CASE("carried graphs: coin heads exactly, the binomial by hand", "[carry]")
   World w(coin_heads(n).c_str());
   INFO(w.errors());
   REQUIRE(w.ok());
-  auto on = project<Rational>(w, true);
-  auto off = project<Rational>(w, false);
-  REQUIRE_FALSE(on.error);
-  REQUIRE_FALSE(off.error);
+  auto [on, off] = both<Rational>(w);
   // Every time point from t = 2 on carries the last one's graph (t = 0 has
   // one root, t = 1 is the first with two).
   CHECK(on.stats.carried == n - 2);
-  CHECK(off.stats.carried == 0);
   CHECK(on.final == Rational(1));
   // P(heads = h) = C(60, h) / 2^60, by hand (C(60, h) fits in 64 bits).
   auto by = finals_by(w, on, "heads");
@@ -91,13 +101,9 @@ TEST_CASE("carried graphs: roots whose weight runs out (double mode), bit for bi
   World w(coin_heads(n).c_str());
   INFO(w.errors());
   REQUIRE(w.ok());
-  auto on = project<double>(w, true);
-  auto off = project<double>(w, false);
-  REQUIRE_FALSE(on.error);
-  REQUIRE_FALSE(off.error);
+  auto [on, off] = both<double>(w);
   CHECK(on.stats.carried > n / 2);
   CHECK(on.stats.carried_gone > 0);  // (the test reaches the case it tests)
-  CHECK(off.stats.carried == 0);
   auto by = finals_by(w, on, "heads");
   // The same doubles, and the same counts.
   CHECK(on.final == off.final);
@@ -128,12 +134,8 @@ proc(main, while(start < 300 & neg(stopped), [prob(0.5, up, down), prob(0.9, wai
 )pg");
   INFO(w.errors());
   REQUIRE(w.ok());
-  auto on = project<double>(w, true);
-  auto off = project<double>(w, false);
-  REQUIRE_FALSE(on.error);
-  REQUIRE_FALSE(off.error);
+  auto [on, off] = both<double>(w);
   CHECK(on.stats.carried > 250);
-  CHECK(off.stats.carried == 0);
   same_counts(on, off);
   // The same doubles: the whole mass, and each end's, in the same order.
   CHECK(on.final == off.final);
