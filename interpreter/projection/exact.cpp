@@ -1137,7 +1137,7 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
       // replayed or expanded and summarised in its own turn, no summary
       // dropped, no wide configuration, nothing noted.
       if constexpr (std::is_same_v<Wd, Wides>) {
-        bool can = summaries.on() && keep_tc && summaries.epoch() == epoch0 && !weigh && !lim.rebuild_order &&
+        bool can = lim.carry_graphs && summaries.on() && keep_tc && summaries.epoch() == epoch0 && !weigh && !lim.rebuild_order &&
                    noted.empty() && wides.empty() && holes * 8 <= nodes.size();
         // With nodes taken out, a new graph instead of one that outgrows the
         // memory a new one would fit in (the nodes and the index's keys).

@@ -161,3 +161,28 @@ proc(main, while(start < 300 & neg(stopped), [prob(0.5, up, down), prob(0.9, wai
   for (auto& [v, q] : finals_by(w, on, "heads")) mean += std::stod(v) * q;
   CHECK(mean == Approx(0.5 * ek).epsilon(1e-9));
 }
+
+TEST_CASE("carried graphs: a time point's own propagation keeps its own order", "[carry]") {
+  // tests/golden/numbers/json_round_trip.pg's plan `both`: by hand, in
+  // binary floating point, P(twice) = 0.7 * 0.1 = 0.06999999999999999 and the
+  // whole mass 0.3 + 0.63 + 0.06999999999999999 (in the order the runs end).
+  // The first time point's graph may be carried (its post-order is then
+  // rewritten for the next one), but its own propagation must follow its
+  // own expansion's order, as without the carry.
+  World w(R"pg(
+fluent(twice).
+proc(main, prob(0.7, [waitTime(1), prob(0.1, set(twice))])).
+)pg");
+  INFO(w.errors());
+  REQUIRE(w.ok());
+  auto [on, off] = both<double>(w);
+  same_counts(on, off);
+  CHECK(on.final == off.final);
+  auto by = finals_by(w, on, "twice");
+  CHECK(by == finals_by(w, off, "twice"));
+  CHECK(by["true"] == 0.7 * 0.1);
+  // The whole mass, added in the order the runs end: the 0.3 that does not
+  // wait first (time 0), then at time 1 in the order of the expansion.
+  const double a = (0.3 + 0.7 * 0.9) + 0.7 * 0.1, b = (0.3 + 0.7 * 0.1) + 0.7 * 0.9;
+  CHECK((on.final == a || on.final == b));
+}
