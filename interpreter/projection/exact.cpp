@@ -528,8 +528,9 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
   // point would replay those roots into the very graph the last one built:
   // the same configurations, children, probabilities, merges and
   // post-order. The graph (nodes, index, ends, probabilities, order) is then
-  // kept: its weights are set to the new roots' and its ends' times moved to
-  // now, and only the roots that are new are expanded or replayed. Counted
+  // kept: its weights are set to the new roots' (its ends' wake times are
+  // kept relative and made absolute in the propagation), and only the roots
+  // that are new are expanded or replayed. Counted
   // as the replays would count (configurations, transitions, merges, the
   // summaries' hits), and with the same order of every addition, so that
   // nothing printed changes (compact keys only: no wide configuration in it).
@@ -751,8 +752,8 @@ Outcome<W> exact_impl(Stepper& st, const std::vector<Start>& starts, const Limit
           for (size_t k = j; k < roots.size() && carried; ++k)
             carried = !Wd::is_wide(roots[k].first) && index.find(roots[k].first) < 0;
           if (carried) absent = carry.nroots - kept;  // (their graph is taken out below)
-          if (absent * 2 > carry.nroots) carried = false;  // most of it gone: a new graph
-          if (absent) {
+          if (absent * 2 > carry.nroots) carried = false, absent = 0;  // most of it gone: a new graph
+          if (carried && absent) {
             // The intervals of the roots left, intersected as their replays
             // would intersect them (the new roots' expansions are valid
             // within it).
