@@ -1,11 +1,11 @@
-// The agenda of exact projection (exact.cpp): the time points still to be
+// The agenda of exact projection (exact_driver.hpp): the time points still to be
 // expanded, each a bucket of merged configurations.
 #pragma once
 #include <cstdint>
 #include <map>
 #include <vector>
 
-#include "support/num.hpp"
+#include "projection/stepper.hpp"
 
 namespace pg::projection::detail {
 

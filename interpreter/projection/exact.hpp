@@ -26,7 +26,7 @@ struct Stats {
   uint64_t decision_nodes = 0;  // solve: decision nodes evaluated
   uint64_t memo_hits = 0;       // solve: decisions and values found in the memo
   uint64_t replayed = 0;        // roots answered by a whole-time-point summary (projection/summary.hpp; not printed)
-  uint64_t carried = 0;         // time points that carried the last one's graph over (exact.cpp; not printed)
+  uint64_t carried = 0;         // time points that carried the last one's graph over (exact_carry.cpp; not printed)
   uint64_t carried_gone = 0;    // of those, how many took out the graph of roots that had gone (not printed)
 };
 

@@ -1,4 +1,4 @@
-// How the exact driver (exact.cpp) keys a configuration: compact keys (the
+// How the exact driver (exact_driver.hpp) keys a configuration: compact keys (the
 // program and the fluent part, relative to a structure's time) with a side
 // table for the others (Wides), or whole configurations (NoWides); and a
 // time point's bucket of merged configurations in the agenda (CBucket).

@@ -308,7 +308,7 @@ struct Limits {
   // replay reaches a root not taken yet (projection/summary.hpp).
   bool rebuild_order = false;
   // Tests: each time point builds its graph anew instead of carrying the
-  // last one's over (projection/exact.cpp, "Carried time-point graphs").
+  // last one's over (projection/exact_carry.cpp, "Carried time-point graphs").
   bool carry_graphs = true;
   // Called about every two seconds of a long exact projection with the model
   // time reached, the live configurations and the seconds so far.

@@ -1,4 +1,4 @@
-// The graph of the time point the exact driver (exact.cpp) is expanding:
+// The graph of the time point the exact driver (exact_driver.hpp) expands:
 // its nodes, the ends they lead to, and the Step probabilities they share.
 #pragma once
 #include <bit>

@@ -84,7 +84,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
           std::abort();
         }
         // Without --max-configs (which keeps the driver from carrying a time
-        // point's graph over to the next, projection/exact.cpp): it explores
+        // point's graph over to the next, projection/exact_carry.cpp): it explores
         // the same runs, and carried or built anew, the graph must give the
         // same doubles, bit for bit, and the same counts.
         projection::Limits l4 = l2;

@@ -1,5 +1,5 @@
 // Unit test of the exact driver's carried time-point graphs
-// (projection/exact.cpp, docs/architecture.md "Carried time-point graphs"):
+// (projection/exact_carry.cpp, docs/architecture.md "Carried time-point graphs"):
 // where a time point's roots are the last one's (some gone, some new) and
 // their summaries still hold, the driver keeps the last graph instead of
 // replaying every root into a new one. It must change nothing: the same

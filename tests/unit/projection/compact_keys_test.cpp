@@ -1,4 +1,4 @@
-// Unit tests of the exact driver's compact keys (projection/exact.cpp,
+// Unit tests of the exact driver's compact keys (projection/exact_keys.hpp,
 // docs/architecture.md "Compact keys"): a configuration in a bucket, the
 // index or an end is held as its program and fluent part, its state being
 // that of the fluent part at the structure's time. Two times that compare

@@ -1,6 +1,6 @@
 // Unit tests of support::FlatIndex::erase, which the exact driver uses to
 // take the configurations of roots that have gone out of a carried
-// time-point graph (projection/exact.cpp): backward-shift deletion with
+// time-point graph (projection/exact_carry.cpp): backward-shift deletion with
 // hashes chosen to collide (long probe runs), checked against a std::map of
 // what must remain; an erased key is not found, not even after the table
 // grows, and inserting it again makes a new entry; the numbers of the others
