@@ -25,7 +25,9 @@ using syntax::SynTerm;
 
 std::string sig_text(Sym name, uint32_t arity) { return ast::sym_name(name) + "/" + std::to_string(arity); }
 
-Domain::Domain() : zero_(ast::number(Num(0))) { add_builtins(); }
+Domain::Domain() : zero_(ast::number(Num(0))), bool_elems_{ast::names().t_true, ast::names().t_false} {
+  add_builtins();
+}
 
 void Domain::add_builtins() {
   auto add = [&](const char* n, uint32_t arity, FluentType ty) {
@@ -100,17 +102,17 @@ T Domain::default_value(T key) const {
   return n.t_nil;
 }
 
-std::optional<std::vector<T>> Domain::domain_elems(T d) const {
+DomainElems Domain::domain_elems(T d) const {
   std::vector<T> out;
   if (d->is_atom()) {
     auto it = domains.find(d->name);
-    if (it != domains.end()) return it->second;
-    if (d->op == Op::Nil) return out;
-    if (ast::sym_name(d->name) == "bool") return std::vector<T>{ast::names().t_true, ast::names().t_false};
-    return std::nullopt;
+    if (it != domains.end()) return DomainElems(&it->second);
+    if (d->op == Op::Nil) return DomainElems(std::move(out));
+    if (ast::sym_name(d->name) == "bool") return DomainElems(&bool_elems_);
+    return DomainElems();
   }
-  if (ast::list_elems(d, out)) return out;
-  return std::nullopt;
+  if (ast::list_elems(d, out)) return DomainElems(std::move(out));
+  return DomainElems();
 }
 
 bool Domain::observable(T key) const {

@@ -84,6 +84,26 @@ struct QueryDecl {
   Loc loc;
 };
 
+// The elements of a domain (Domain::domain_elems). A named domain's (and
+// bool's) are the domain's own vector, not copied at every quantifier,
+// foreach or pickBest; a list's are computed, and owned here. False when the
+// domain is unknown. A view of a named domain lasts as long as the domain
+// is not redefined (the REPL replaces domains between commands only).
+class DomainElems {
+ public:
+  DomainElems() = default;  // unknown
+  explicit DomainElems(const std::vector<T>* named) : named_(named) {}
+  explicit DomainElems(std::vector<T> computed) : computed_(std::move(computed)), known_(true) {}
+  explicit operator bool() const { return named_ || known_; }
+  const std::vector<T>& operator*() const { return named_ ? *named_ : computed_; }
+  const std::vector<T>* operator->() const { return &**this; }
+
+ private:
+  const std::vector<T>* named_ = nullptr;
+  std::vector<T> computed_;
+  bool known_ = false;  // computed_ holds the elements
+};
+
 class Domain {
  public:
   Domain();
@@ -120,7 +140,7 @@ class Domain {
   // The value a fluent key has when nothing set it.
   T default_value(T key) const;
   // Elements of a domain given as a domain name or a list; nullopt if unknown.
-  std::optional<std::vector<T>> domain_elems(T d) const;
+  DomainElems domain_elems(T d) const;
   bool has_processes() const { return !processes.empty(); }
   // Whether `key` (ground fluent term) is directly observable.
   bool observable(T key) const;
@@ -128,6 +148,7 @@ class Domain {
  private:
   void add_builtins();
   T zero_ = nullptr;  // the number 0, interned once (the default of number fluents)
+  std::vector<T> bool_elems_;  // the elements of the domain bool: true, false
   // By symbol: the fluents of this name. Most of what the engine asks
   // fluent() about are constants and constructors (arguments of actions and
   // fluent keys), and default_value() needs only the type: both are

@@ -99,7 +99,7 @@ std::vector<std::pair<std::string, T>> visible_fluents(const domain::Domain& d, 
   std::vector<std::pair<std::string, T>> out;
   for (auto& [k, f] : d.fluents) {
     if (f.builtin) continue;
-    std::vector<std::vector<T>> doms;
+    std::vector<domain::DomainElems> doms;
     bool ok = true;
     for (T pd : f.param_domains) {
       auto el = d.domain_elems(pd);
@@ -107,7 +107,7 @@ std::vector<std::pair<std::string, T>> visible_fluents(const domain::Domain& d, 
         ok = false;
         break;
       }
-      doms.push_back(*el);
+      doms.push_back(std::move(el));
     }
     if (!ok) continue;
     std::vector<size_t> idx(doms.size(), 0);
@@ -118,8 +118,8 @@ std::vector<std::pair<std::string, T>> visible_fluents(const domain::Domain& d, 
       } else {
         std::vector<T> args;
         for (size_t i = 0; i < doms.size(); ++i) {
-          if (doms[i].empty()) goto next_fluent;
-          args.push_back(doms[i][idx[i]]);
+          if (doms[i]->empty()) goto next_fluent;
+          args.push_back((*doms[i])[idx[i]]);
         }
         key = ast::compound(f.name, args);
       }
@@ -128,7 +128,7 @@ std::vector<std::pair<std::string, T>> visible_fluents(const domain::Domain& d, 
         size_t i = doms.size();
         while (i > 0) {
           --i;
-          if (++idx[i] < doms[i].size()) break;
+          if (++idx[i] < doms[i]->size()) break;
           idx[i] = 0;
           if (i == 0) goto next_fluent;
         }
