@@ -75,7 +75,7 @@ void check_truth(const domain::Domain& d, const SynTerm& t, support::Diagnostics
   const domain::FluentDecl* fd = fluent_of(d, f);
   if (!fd) {
     std::string arity;
-    for (auto& [k, o] : d.fluents)
+    for (auto& [k, o] : d.fluents())
       if (ast::sym_name(o.name) == f.name) arity = " (fluent " + q(f.name) + " takes " + arguments(o.arity) + ")";
     diags.error(f.loc, "unknown fluent " + q(f.args.empty() ? f.name : domain::sig_text(ast::sym(f.name), static_cast<uint32_t>(f.args.size()))) +
                            (arity.empty() ? support::did_you_mean(f.name, fluent_names(d)) : arity));

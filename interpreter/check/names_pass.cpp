@@ -29,7 +29,7 @@ struct NamesPass {
 
   // Any fluent of this name with another arity (for arity messages).
   const FluentDecl* fluent_other_arity(const std::string& name, size_t arity) {
-    for (auto& [k, f] : d.fluents)
+    for (auto& [k, f] : d.fluents())
       if (ast::sym_name(f.name) == name && f.arity != arity) return &f;
     return nullptr;
   }

@@ -101,7 +101,7 @@ std::vector<std::string> sorted(std::set<std::string> s) { return {s.begin(), s.
 
 std::vector<std::string> fluent_names(const domain::Domain& d) {
   std::set<std::string> s;
-  for (auto& [k, f] : d.fluents) s.insert(ast::sym_name(f.name));
+  for (auto& [k, f] : d.fluents()) s.insert(ast::sym_name(f.name));
   return sorted(std::move(s));
 }
 

@@ -99,7 +99,7 @@ std::vector<std::string> Session::completion_names() const {
     const std::string& n = ast::sym_name(p.name);
     if (!n.empty() && n[0] != '$') out.insert(n);
   }
-  for (auto& [k, f] : d.fluents) out.insert(ast::sym_name(f.name));
+  for (auto& [k, f] : d.fluents()) out.insert(ast::sym_name(f.name));
   for (auto& [k, a] : d.actions) out.insert(ast::sym_name(a.name));
   for (const char* b : {"send", "reply", "tUpdate", "tossHead", "tossTail", "set", "clip", "assign", "start", "reg",
                         // commands

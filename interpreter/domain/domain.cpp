@@ -44,7 +44,7 @@ void Domain::add_builtins() {
 }
 
 void Domain::declare_fluent(const FluentDecl& f) {
-  fluents[sig(f.name, f.arity)] = f;
+  fluents_[sig(f.name, f.arity)] = f;
   if (f.name >= fluent_names_.size()) fluent_names_.resize(f.name + 1);
   NameInfo& n = fluent_names_[f.name];
   if (n.count == 0 || (n.count == 1 && n.arity == f.arity)) {
@@ -58,8 +58,8 @@ const FluentDecl* Domain::fluent(Sym name, uint32_t arity) const {
   if (name >= fluent_names_.size()) return nullptr;
   const NameInfo& n = fluent_names_[name];
   if (n.count == 0 || (n.count == 1 && n.arity != arity)) return nullptr;
-  auto it = fluents.find(sig(name, arity));
-  return it == fluents.end() ? nullptr : &it->second;
+  auto it = fluents_.find(sig(name, arity));
+  return it == fluents_.end() ? nullptr : &it->second;
 }
 const ActionDecl* Domain::action(Sym name, uint32_t arity) const {
   auto it = actions.find(sig(name, arity));
@@ -113,6 +113,11 @@ DomainElems Domain::domain_elems(T d) const {
   }
   if (ast::list_elems(d, out)) return DomainElems(std::move(out));
   return DomainElems();
+}
+
+void Domain::mark_observable(T o) {
+  for (auto& [k, f] : fluents_)
+    if (f.name == o->name && (o->is_atom() || f.arity == o->arity)) f.observable = true;
 }
 
 bool Domain::observable(T key) const {
@@ -302,8 +307,8 @@ struct Loader {
                                          "': expected number, bool, a domain name or a list of constants");
       }
       uint64_t k = sig(fd.name, fd.arity);
-      auto it = d.fluents.find(k);
-      if (it != d.fluents.end()) {
+      auto it = d.fluents().find(k);
+      if (it != d.fluents().end()) {
         if (it->second.builtin) {
           bad("'" + sig_text(fd.name, fd.arity) + "' is a built-in fluent and cannot be redeclared");
           return;
@@ -514,10 +519,7 @@ void load_clauses(Domain& d, std::vector<SynTerm> clauses, const std::string& ba
     l.clause(s);
   }
   // Observable declarations apply to fluents declared anywhere.
-  for (auto& [o, loc] : d.observable_decls) {
-    for (auto& [k, f] : d.fluents)
-      if (f.name == o->name && (o->is_atom() || f.arity == o->arity)) f.observable = true;
-  }
+  for (auto& [o, loc] : d.observable_decls) d.mark_observable(o);
 }
 
 bool load_text(Domain& d, const std::string& name, const std::string& text, support::Diagnostics& diags,

@@ -108,7 +108,6 @@ class Domain {
  public:
   Domain();
 
-  std::unordered_map<uint64_t, FluentDecl> fluents;
   std::unordered_map<uint64_t, ActionDecl> actions;
   std::unordered_map<uint64_t, std::vector<PossDecl>> poss;
   std::unordered_map<uint64_t, ProcDecl> procs;
@@ -130,9 +129,15 @@ class Domain {
   // Every clause read, in order (syntax kept for the checker).
   std::vector<std::unique_ptr<syntax::SynTerm>> clauses;
 
-  // Declares (or redeclares) a fluent: how every fluent enters `fluents`,
+  // Declares (or redeclares) a fluent: how every fluent enters `fluents_`,
   // so that fluent() and default_value() can answer from fluent_names_.
   void declare_fluent(const FluentDecl& f);
+  // The declared fluents by sig(name, arity), for the readers that list them all.
+  const std::unordered_map<uint64_t, FluentDecl>& fluents() const { return fluents_; }
+  // An observable/1 declaration `o`: the fluents of o's name (of o's arity
+  // unless o is an atom) become observable. (fluent_names_ does not record
+  // observability, so this need not go through declare_fluent.)
+  void mark_observable(T o);
   const FluentDecl* fluent(Sym name, uint32_t arity) const;
   const ActionDecl* action(Sym name, uint32_t arity) const;
   const ProcDecl* proc(Sym name, uint32_t arity) const;
@@ -147,12 +152,15 @@ class Domain {
 
  private:
   void add_builtins();
+  // Written only by declare_fluent (and mark_observable), so that
+  // fluent_names_ stays in step with it.
+  std::unordered_map<uint64_t, FluentDecl> fluents_;
   T zero_ = nullptr;  // the number 0, interned once (the default of number fluents)
   std::vector<T> bool_elems_;  // the elements of the domain bool: true, false
   // By symbol: the fluents of this name. Most of what the engine asks
   // fluent() about are constants and constructors (arguments of actions and
   // fluent keys), and default_value() needs only the type: both are
-  // answered without a probe of `fluents` unless several arities share
+  // answered without a probe of `fluents_` unless several arities share
   // the name.
   struct NameInfo {
     uint8_t count = 0;  // arities declared with this name: 0, 1, or 2 for several

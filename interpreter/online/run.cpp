@@ -97,7 +97,7 @@ size_t draw_entry(belief::Belief<W> b, std::mt19937_64& g) {
 
 std::vector<std::pair<std::string, T>> visible_fluents(const domain::Domain& d, State s) {
   std::vector<std::pair<std::string, T>> out;
-  for (auto& [k, f] : d.fluents) {
+  for (auto& [k, f] : d.fluents()) {
     if (f.builtin) continue;
     std::vector<domain::DomainElems> doms;
     bool ok = true;
