@@ -99,3 +99,19 @@ TEST_CASE("loading: fluent() and default_value() by name and arity (one arity, s
   CHECK(d.fluent(ast::sym("start"), 0));  // the built-ins go the same way
   CHECK(d.default_value(term("start")) == term("0"));
 }
+
+TEST_CASE("loading: domain_elems gives a named domain's own elements, bool's two, a list's, nothing for an unknown name",
+          "[domain][loading][domain_elems]") {
+  World w("domain(room, [hall, lab, office]).\nfluent(loc, room).");
+  INFO(w.errors());
+  REQUIRE(w.ok());
+  auto rooms = w.d.domain_elems(term("room"));
+  REQUIRE(rooms);
+  CHECK(*rooms == std::vector<ast::T>{term("hall"), term("lab"), term("office")});
+  // A view of the declared vector (no copy per quantifier): two calls, one vector.
+  CHECK(&*w.d.domain_elems(term("room")) == &*rooms);
+  CHECK(*w.d.domain_elems(term("bool")) == std::vector<ast::T>{term("true"), term("false")});
+  CHECK(*w.d.domain_elems(term("[a, b]")) == std::vector<ast::T>{term("a"), term("b")});
+  CHECK(w.d.domain_elems(term("[]"))->empty());
+  CHECK_FALSE(w.d.domain_elems(term("kitchen")));
+}
