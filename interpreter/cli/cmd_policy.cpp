@@ -36,6 +36,7 @@ int cmd_policy(const std::vector<std::string>& args) {
   po::options_description opts("Options");
   opts.add_options()("help,h", "show this help")
       ("main", po::value<std::string>()->default_value("main"), "entry procedure (a plan with solve)")
+      ("set", po::value<std::vector<std::string>>(), kSetHelp)
       ("watch", po::value<std::vector<std::string>>(), "print bel(FORMULA) at every choice point; repeatable")
       ("exact", "exact rational arithmetic; values and probabilities also printed as fractions")
       ("max-configs", po::value<uint64_t>(), "stop with an error after N decision nodes (default 1000000), or once N configurations are live")
@@ -56,8 +57,16 @@ int cmd_policy(const std::vector<std::string>& args) {
   std::string file = vm["file"].as<std::string>();
   std::string main = vm["main"].as<std::string>();
 
-  domain::Domain d;
   support::Diagnostics diags;
+  std::map<std::string, syntax::SynTerm> sets;  // --set: parameter values, checked when the file is loaded
+  if (int src = read_sets("policy", vm, sets, diags); src >= 0) return src;
+  if (diags.has_errors()) {
+    print_diags(diags);
+    if (format == "json") print_json_errors(diags);
+    return kFail;
+  }
+  domain::Domain d;
+  d.param_overrides = sets;
   if (!load_and_check(file, main, check::CheckOptions::Rp::Belief, d, diags)) {
     if (format == "json") print_json_errors(diags);
     return kFail;

@@ -16,19 +16,6 @@ using projection::QuerySpec;
 
 namespace {
 
-bool is_name(const std::string& s) {
-  if (s.empty() || !(s[0] >= 'a' && s[0] <= 'z')) return false;
-  for (char c : s)
-    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) return false;
-  return true;
-}
-
-// Parses a value given on the command line (for --set or --sweep) into syntax.
-bool parse_value(const std::string& what, const std::string& text, syntax::SynTerm& out, support::Diagnostics& diags) {
-  uint32_t id = support::sources().add("<" + what + ">", "", text);
-  return syntax::parse_term(id, out, diags);
-}
-
 // A number as syntax: a literal, or unary minus of one.
 syntax::SynTerm number_syntax(const support::Num& n, support::Loc loc) {
   syntax::SynTerm lit;
@@ -112,7 +99,7 @@ int cmd_project(const std::vector<std::string>& args) {
       ("threads", po::value<unsigned>()->default_value(1), "worker threads, 1 to 256: for --samples, or for exact projection one initial situation per task (same result for any K)")
       ("traces", po::value<size_t>(), "also print K runs action by action: the K most probable, or with --samples the first K sampled runs")
       ("explain", "say where the mass that is not final went: blocked runs' waiting tests and impossible actions, cut runs' positions")
-      ("set", po::value<std::vector<std::string>>(), "Name=V: give parameter Name (a param/2 clause) the value V; repeatable")
+      ("set", po::value<std::vector<std::string>>(), kSetHelp)
       ("sweep", po::value<std::string>(), "Name=LO:HI:STEP or Name=V1,V2,...: project once per value of parameter Name (one table, a row per value)")
       ("max-configs", po::value<uint64_t>(), "stop with an error once N configurations are live, or (solve) after N decision nodes (default 1000000)")
       ("no-merge", "enumerate runs without merging equal configurations (the naive method)")
@@ -162,16 +149,7 @@ int cmd_project(const std::vector<std::string>& args) {
   // --set and --sweep: parameter values, checked when the file is loaded.
   support::Diagnostics diags;
   std::map<std::string, syntax::SynTerm> sets;
-  if (vm.count("set"))
-    for (auto& a : vm["set"].as<std::vector<std::string>>()) {
-      auto eq = a.find('=');
-      if (eq == std::string::npos || !is_name(a.substr(0, eq)))
-        return usage_error("project", "--set needs Name=V (a parameter name and a value), got '" + a + "'");
-      std::string name = a.substr(0, eq);
-      if (sets.count(name)) return usage_error("project", "--set " + name + " is given twice");
-      syntax::SynTerm t;
-      if (parse_value("set", a.substr(eq + 1), t, diags)) sets[name] = t;
-    }
+  if (int src = read_sets("project", vm, sets, diags); src >= 0) return src;
   std::optional<Sweep> sweep;
   if (vm.count("sweep")) {
     sweep.emplace();

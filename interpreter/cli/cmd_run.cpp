@@ -105,6 +105,7 @@ int cmd_run(const std::vector<std::string>& args) {
   po::options_description opts("Options");
   opts.add_options()("help,h", "show this help")
       ("main", po::value<std::string>()->default_value("main"), "entry procedure")
+      ("set", po::value<std::vector<std::string>>(), kSetHelp)
       ("world", po::value<std::string>()->default_value("sim"), "the real world: sim (a simulated world running the process models)")
       ("env", po::value<std::string>(), "the real world is an external process speaking JSON Lines on stdin/stdout")
       ("env-timeout", po::value<std::string>(), "with --env: end the run with status error when the environment is silent for S seconds while the program waits for it (or reads nothing while pgolog sends)")
@@ -172,8 +173,16 @@ int cmd_run(const std::vector<std::string>& args) {
   std::string main = vm["main"].as<std::string>();
 
   support::set_exact_arithmetic(vm.count("exact") > 0);
-  domain::Domain d;
   support::Diagnostics diags;
+  std::map<std::string, syntax::SynTerm> sets;  // --set: parameter values, checked when the file is loaded
+  if (int src = read_sets("run", vm, sets, diags); src >= 0) return src;
+  if (diags.has_errors()) {
+    print_diags(diags);
+    if (format == "json") print_json_errors(diags);
+    return kFail;
+  }
+  domain::Domain d;
+  d.param_overrides = sets;
   if (!load_and_check(file, main, check::CheckOptions::Rp::On, d, diags, ro.max_steps.has_value())) {
     if (format == "json") print_json_errors(diags);
     return kFail;

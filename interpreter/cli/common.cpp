@@ -8,6 +8,10 @@
 #include "grammar/parser.hpp"
 #include "support/utf8.hpp"
 
+#ifndef PGOLOG_VERSION
+#define PGOLOG_VERSION "dev"
+#endif
+
 namespace pg::cli {
 
 bool colour_stderr() { return isatty(2) && !std::getenv("NO_COLOR"); }
@@ -165,11 +169,12 @@ int parse_options(const std::string& cmd, const std::string& usage, const po::op
         return usage_error(cmd, opt + " needs a non-negative integer, got '" + value + "'");
     }
   }
-  // Every command takes --max-memory (memory_limit.hpp).
+  // Every command takes --max-memory (memory_limit.hpp) and --version.
   po::options_description common;
   common.add_options()("max-memory", po::value<std::string>(),
                        "memory ceiling, e.g. 4G or 512M (default: 3/4 of physical memory); exhausting it is a clear "
-                       "'out of memory' error instead of the OS killing pgolog");
+                       "'out of memory' error instead of the OS killing pgolog")
+                      ("version", "print pgolog's version and exit");
   po::options_description all;
   all.add(opts).add(common);
   try {
@@ -184,6 +189,10 @@ int parse_options(const std::string& cmd, const std::string& usage, const po::op
       std::cout << "Usage: pgolog " << cmd << " " << usage << "\n\n" << visible << "\n";
       return kOk;
     }
+    if (vm.count("version")) {
+      std::cout << "pgolog " << PGOLOG_VERSION << "\n";
+      return kOk;
+    }
     po::notify(vm);
   } catch (const po::error& e) {
     return usage_error(cmd, e.what());
@@ -195,6 +204,34 @@ int parse_options(const std::string& cmd, const std::string& usage, const po::op
     ceiling = *size;
   }
   apply_memory_ceiling(ceiling);
+  return -1;
+}
+
+bool is_name(const std::string& s) {
+  if (s.empty() || !(s[0] >= 'a' && s[0] <= 'z')) return false;
+  for (char c : s)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) return false;
+  return true;
+}
+
+// Parses a value given on the command line (for --set or --sweep) into syntax.
+bool parse_value(const std::string& what, const std::string& text, syntax::SynTerm& out, support::Diagnostics& diags) {
+  uint32_t id = support::sources().add("<" + what + ">", "", text);
+  return syntax::parse_term(id, out, diags);
+}
+
+int read_sets(const std::string& cmd, const po::variables_map& vm, std::map<std::string, syntax::SynTerm>& sets,
+              support::Diagnostics& diags) {
+  if (!vm.count("set")) return -1;
+  for (auto& a : vm["set"].as<std::vector<std::string>>()) {
+    auto eq = a.find('=');
+    if (eq == std::string::npos || !is_name(a.substr(0, eq)))
+      return usage_error(cmd, "--set needs Name=V (a parameter name and a value), got '" + a + "'");
+    std::string name = a.substr(0, eq);
+    if (sets.count(name)) return usage_error(cmd, "--set " + name + " is given twice");
+    syntax::SynTerm t;
+    if (parse_value("set", a.substr(eq + 1), t, diags)) sets[name] = t;
+  }
   return -1;
 }
 

@@ -3,6 +3,7 @@
 #pragma once
 #include <boost/program_options.hpp>
 #include <iostream>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -56,5 +57,19 @@ int cmd_project(const std::vector<std::string>& args);
 int cmd_run(const std::vector<std::string>& args);
 int cmd_repl(const std::vector<std::string>& args);
 int cmd_policy(const std::vector<std::string>& args);
+
+// A lowercase name as a parameter or query name is written (--set, --sweep).
+bool is_name(const std::string& s);
+// Parses a value given on the command line (for --set or --sweep) into
+// syntax, in a pseudo file named after the option (<set>, <sweep>).
+bool parse_value(const std::string& what, const std::string& text, syntax::SynTerm& out, support::Diagnostics& diags);
+// --set Name=V, repeatable (project, run, policy): the parameter values in
+// `sets`, for Domain::param_overrides (checked when the file is loaded;
+// a value that does not parse is a diagnostic in `diags`). Returns an exit
+// code (a usage error), or -1.
+int read_sets(const std::string& cmd, const po::variables_map& vm, std::map<std::string, syntax::SynTerm>& sets,
+              support::Diagnostics& diags);
+inline constexpr const char* kSetHelp =
+    "Name=V: give parameter Name (a param/2 clause) the value V; repeatable";
 
 }  // namespace pg::cli

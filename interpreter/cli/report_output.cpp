@@ -48,7 +48,7 @@ nlohmann::ordered_json dist_value_json(const projection::DistValue& v) {
   return v.text;
 }
 
-nlohmann::ordered_json query_json(const projection::QueryResult& q, bool exact) {
+nlohmann::ordered_json query_json(const projection::QueryResult& q, bool exact, bool sampled) {
   nlohmann::ordered_json x;
   x["name"] = q.name;
   x["formula"] = q.formula;
@@ -78,6 +78,7 @@ nlohmann::ordered_json query_json(const projection::QueryResult& q, bool exact) 
     x["value"] = nullptr;
   if (exact) x["exact"] = q.value ? nlohmann::ordered_json(q.exact) : nlohmann::ordered_json(nullptr);
   if (q.interval) x["interval"] = {json_number(q.interval->first), json_number(q.interval->second)};
+  else if (sampled) x["interval"] = nullptr;  // (no sampled run where the value is defined)
   return x;
 }
 
@@ -99,7 +100,7 @@ nlohmann::ordered_json report_json(const Report& r, bool exact, bool full_stats,
   if (r.samples) j["samples"] = *r.samples;
   if (r.seed) j["seed"] = *r.seed;
   nlohmann::ordered_json qs = nlohmann::ordered_json::array();
-  for (auto& q : r.queries) qs.push_back(query_json(q, exact));
+  for (auto& q : r.queries) qs.push_back(query_json(q, exact, r.samples.has_value()));
   j["queries"] = qs;
   if (r.explain) j["explain"] = explain_json(*r.explain, exact);
   if (r.policy_value) {

@@ -12,8 +12,10 @@ namespace pg::cli {
 // `traces` (optional) is added under the key "traces".
 void print_json(const projection::Report& r, bool exact, bool full_stats,
                 const nlohmann::ordered_json* traces = nullptr);
-// One query of a report as JSON (CLI.md: probability, expectation or distribution).
-nlohmann::ordered_json query_json(const projection::QueryResult& q, bool exact);
+// One query of a report as JSON (CLI.md: probability, expectation or distribution);
+// `sampled` (a report of --samples): a query without an interval (its value
+// undefined in every sampled run) has "interval": null.
+nlohmann::ordered_json query_json(const projection::QueryResult& q, bool exact, bool sampled = false);
 // A dist(E) value as JSON: a number, true/false, or the value's text.
 nlohmann::ordered_json dist_value_json(const projection::DistValue& v);
 // "0.3  (3/10)" under --exact (the fraction when it differs), else "0.3".
