@@ -30,6 +30,15 @@ nlohmann::ordered_json text_json(const std::string& v) {
   return v;
 }
 
+// The exact fraction of a number written as text ("0.1" -> "1/10",
+// "-2" -> "-2"); empty when the text is no number.
+std::string exact_of_text(const std::string& v) {
+  const bool neg = !v.empty() && v[0] == '-';
+  auto n = support::Num::parse(neg ? v.substr(1) : v);
+  if (!n || !n->exact()) return "";
+  return (neg ? -*n : *n).fraction();
+}
+
 std::string situation_text(const TraceOut& t) {
   if (t.initial.empty()) return "no fluent set initially";
   std::string s;
@@ -78,11 +87,19 @@ nlohmann::ordered_json case_json(const ProjectCase& c, const OutputOptions& o) {
   nlohmann::ordered_json body = report_json(r.report, o.exact, o.stats, r.traced ? &traces : nullptr);
   nlohmann::ordered_json j;
   j["program"] = body["program"];
-  if (c.sweep) j["sweep"] = {{"name", c.sweep->first}, {"value", text_json(c.sweep->second)}};
+  if (c.sweep) {
+    j["sweep"] = {{"name", c.sweep->first}, {"value", text_json(c.sweep->second)}};
+    if (o.exact && !exact_of_text(c.sweep->second).empty()) j["sweep"]["exact"] = exact_of_text(c.sweep->second);
+  }
   if (!c.params.empty()) {
-    nlohmann::ordered_json ps = nlohmann::ordered_json::object();
-    for (auto& [k, v] : c.params) ps[k] = text_json(v);
+    nlohmann::ordered_json ps = nlohmann::ordered_json::object(), pe = nlohmann::ordered_json::object();
+    for (auto& [k, v] : c.params) {
+      ps[k] = text_json(v);
+      if (o.exact && !exact_of_text(v).empty()) pe[k] = exact_of_text(v);
+    }
     j["params"] = ps;
+    // (with --exact every number has its fraction: the numeric parameters' here)
+    if (!pe.empty()) j["params_exact"] = pe;
   }
   for (auto& [k, v] : body.items())
     if (k != "program") j[k] = v;
