@@ -202,7 +202,8 @@ int cmd_project(const std::vector<std::string>& args) {
             }
           if (named) continue;
           ast::T t;
-          if (parse_cli_term("query", qtext, d, t, ds)) l.qs.push_back({qtext, t});
+          support::Loc at;
+          if (parse_cli_term("query", qtext, d, t, ds, false, &at)) l.qs.push_back({qtext, t, at});
         }
       } else {
         for (auto& q : d.queries) l.qs.push_back({q.name, q.expr});

@@ -115,8 +115,9 @@ bool check_cli_term(const std::string& what, syntax::SynTerm& t, const domain::D
 }  // namespace
 
 bool parse_cli_term(const std::string& what, const std::string& text, const domain::Domain& d, ast::T& out,
-                    support::Diagnostics& diags, bool as_program) {
+                    support::Diagnostics& diags, bool as_program, support::Loc* at) {
   uint32_t id = support::sources().add("<" + what + ">", "", text);
+  if (at) *at = support::Loc{id, 1, 1, static_cast<uint32_t>(std::max<size_t>(text.size(), 1))};
   syntax::SynTerm t;
   if (!parse_located(id, 0, t, diags)) return false;
   return check_cli_term(what, t, d, out, diags, as_program);

@@ -36,8 +36,9 @@ bool load_and_check(const std::string& file, const std::string& main, check::Che
                     support::Diagnostics& diags, bool loops_cut = false);
 // Parses a formula/expression given on the command line (named `what`:
 // query, watch and truth get their option's checks, check/checker.hpp).
+// `at`: set to the whole text's location (<what>:1:1).
 bool parse_cli_term(const std::string& what, const std::string& text, const domain::Domain& d, ast::T& out,
-                    support::Diagnostics& diags, bool as_program = false);
+                    support::Diagnostics& diags, bool as_program = false, support::Loc* at = nullptr);
 // Parses the comma-separated parts of an option's text ('fl=true,pa=false',
 // commas inside brackets do not count) like parse_cli_term, each located in
 // the whole text; `out` receives the parts that parsed and checked. False

@@ -30,7 +30,7 @@ Sums<W> sums_of(semantics::Engine& e, const Outcome<W>& o, const std::vector<Que
   r.cut = o.cut;
   r.stats = o.stats;
   const semantics::BeliefView* saved = e.belief();
-  for (auto& q : qs) {
+  for (auto& q : qs) try {
     QueryForm form = query_form(e.domain(), q.expr);
     QuerySum<W> qsum;
     std::map<DistValue, W, DistLess> dist;
@@ -65,6 +65,9 @@ Sums<W> sums_of(semantics::Engine& e, const Outcome<W>& o, const std::vector<Que
     e.set_belief(saved);
     qsum.dist.assign(dist.begin(), dist.end());
     r.acc.push_back(std::move(qsum));
+  } catch (semantics::RuntimeError& err) {
+    locate_query_error(err, q);
+    throw;
   }
   r.explained = o.explained;
   for (auto& en : o.stuck_ends) {

@@ -15,7 +15,16 @@ namespace pg::projection {
 struct QuerySpec {
   std::string name;
   T expr = nullptr;
+  // A query given on the command line: its own text (<query>:1:1), where
+  // an error evaluating it is located (its terms are interned, so a part of
+  // it that also occurs in the file would point into the file).
+  support::Loc cli{};
 };
+
+// Locates a runtime error met evaluating q (see QuerySpec::cli).
+inline void locate_query_error(semantics::RuntimeError& err, const QuerySpec& q) {
+  if (q.cli.known() && err.loc.file != q.cli.file) err.loc = q.cli;
+}
 
 // One value of a dist(E) query with its mass (or, under given, its
 // conditional probability).

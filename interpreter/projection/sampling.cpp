@@ -145,7 +145,7 @@ void worker(const domain::Domain& d, const std::vector<std::pair<Num, State>>& i
             ++acc.final;
             belief::View<double> view(u, static_cast<belief::Belief<double>>(res.at.aux));
             e.set_belief(res.at.aux ? &view : nullptr);
-            for (size_t q = 0; q < qs.size(); ++q) {
+            for (size_t q = 0; q < qs.size(); ++q) try {
               const QueryForm& f = forms[q];
               if (f.cond && !e.holds(f.cond, res.at.s)) continue;
               ++acc.count[q];
@@ -163,6 +163,9 @@ void worker(const domain::Domain& d, const std::vector<std::pair<Num, State>>& i
                   break;
                 }
               }
+            } catch (semantics::RuntimeError& err) {
+              locate_query_error(err, qs[q]);
+              throw;
             }
             e.set_belief(nullptr);
             going = false;
