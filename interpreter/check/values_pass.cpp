@@ -27,9 +27,22 @@ struct ValuesPass {
 
   void err(const SynTerm& t, const std::string& msg) { diags.error(t.loc, msg); }
 
+  // A constant that stands for itself: an atom that is no fluent and no
+  // parameter (variables and compound terms are not constants).
+  bool constant_atom(const SynTerm& v) const {
+    return v.kind == SynKind::Atom && !fluent_of(d, v) && !d.params.count(v.name);
+  }
+
   // `v` compared with or given to fluent `fl`.
   void check_enum(const SynTerm& fl, const SynTerm& v) {
     const FluentDecl* f = fluent_of(d, fl);
+    if (f && f->type == FluentType::Bool) {
+      // (a boolean fluent's values are true and false: a number or another constant is a mistake)
+      const bool number = v.kind == SynKind::Number || (const_number(v) && v.kind != SynKind::Atom);
+      if (number || (constant_atom(v) && v.name != "true" && v.name != "false"))
+        err(v, "value " + q(text(v)) + " is not true or false, but fluent " + q(text(fl)) + " is boolean");
+      return;
+    }
     if (!f || f->type != FluentType::Enum) {
       if (f && f->type == FluentType::Number && v.kind == SynKind::Atom && v.name != "nil" && !fluent_of(d, v))
         err(v, "value " + q(v.name) + " is not a number, but fluent " + q(text(fl)) + " is numeric");
@@ -66,10 +79,59 @@ struct ValuesPass {
     err(t, "waitTime(D) waits D seconds, but " + q(text(x)) + " is not a number" + why);
   }
 
+  // A fluent term's constant arguments against the domains its declaration
+  // gives them (fluent(at(room)): at(kitchen) needs kitchen in room).
+  void fluent_args(const SynTerm& t) {
+    const FluentDecl* f = fluent_of(d, t);
+    if (!f || t.kind != SynKind::Compound) return;
+    for (size_t i = 0; i < t.args.size() && i < f->param_domains.size(); ++i) {
+      const SynTerm& a = t.args[i];
+      if (a.kind != SynKind::Number && !constant_atom(a)) continue;
+      auto elems = d.domain_elems(f->param_domains[i]);
+      if (!elems) continue;  // (a variable: any value)
+      bool in = false;
+      for (ast::T x : *elems) {
+        if (a.kind == SynKind::Atom ? x->is_atom() && ast::sym_name(x->name) == a.name
+                                    : x->is_num() && const_number(a) && x->num == *const_number(a))
+          in = true;
+      }
+      if (in) continue;
+      std::string dom;
+      for (size_t k = 0; k < elems->size() && k < 8; ++k) dom += (k ? ", " : "") + ast::show((*elems)[k]);
+      if (elems->size() > 8) dom += ", ...";
+      err(a, "argument " + q(text(a)) + " of fluent " + q(ast::sym_name(f->name) + "/" + std::to_string(f->arity)) +
+                 " is outside its domain " + q(ast::show(f->param_domains[i])) + " [" + dom + "]");
+    }
+  }
+
+  // An operand of arithmetic or of an order comparison, or a probability:
+  // a fluent with no numeric value is a mistake (a boolean one, or an
+  // enumeration of constants).
+  void numeric_operand(const SynTerm& op, const SynTerm& a) {
+    const FluentDecl* f = fluent_of(d, a);
+    if (!f) return;
+    const bool no_number =
+        f->type == FluentType::Bool ||
+        (f->type == FluentType::Enum && std::none_of(f->values.begin(), f->values.end(), [](ast::T v) { return v->is_num(); }));
+    if (!no_number) return;
+    err(a, "fluent " + q(text(a)) + " is " + (f->type == FluentType::Bool ? "boolean" : "an enumeration of constants") +
+               ", not a number, in " + q(text(op)));
+  }
+
   void visit(const SynTerm& t) {
     if (t.kind == SynKind::Compound) {
       const std::string& n = t.name;
       size_t ar = t.args.size();
+      fluent_args(t);
+      if (ar == 2 && (n == "+" || n == "-" || n == "*" || n == "/" || n == "<" || n == ">" || n == "=<" || n == ">=" ||
+                      n == "<=" || n == "mod" || n == "min" || n == "max")) {
+        numeric_operand(t, t.args[0]);
+        numeric_operand(t, t.args[1]);
+      } else if (ar == 1 && n == "-") {
+        numeric_operand(t, t.args[0]);
+      } else if (n == "prob" && (ar == 2 || ar == 3)) {
+        numeric_operand(t, t.args[0]);
+      }
       if ((n == "=" || n == "\\=" || n == "!=") && ar == 2) {
         check_enum(t.args[0], t.args[1]);
         check_enum(t.args[1], t.args[0]);
@@ -91,6 +153,7 @@ struct ValuesPass {
 
   void initially(const SynTerm& c) {
     const SynTerm& f = c.args[0];
+    fluent_args(f);
     const FluentDecl* fd = fluent_of(d, f);
     if (!fd) return;  // the names pass reports it
     const SynTerm& v = c.args[1];
@@ -131,6 +194,10 @@ struct ValuesPass {
       case domain::ClauseKind::Poss:
       case domain::ClauseKind::Process:
       case domain::ClauseKind::Query:
+        if (kind == domain::ClauseKind::Query && c.args.size() == 2 && constant_atom(c.args[1]) &&
+            c.args[1].name != "true" && c.args[1].name != "false")
+          err(c.args[1], "the query " + q(text(c.args[0])) + " is the constant " + q(c.args[1].name) +
+                             ": neither a formula nor a number (no fluent or parameter has that name)");
         return visit(c.args[1]);
       case domain::ClauseKind::Action:
         if (c.args.size() == 2) visit(c.args[1]);
