@@ -48,7 +48,8 @@ std::string history_entry(const std::string& text) {
 
 int cmd_repl(const std::vector<std::string>& args) {
   po::options_description opts("Options");
-  opts.add_options()("help,h", "show this help")("file", po::value<std::vector<std::string>>(), "files to load");
+  opts.add_options()("help,h", "show this help")("set", po::value<std::vector<std::string>>(), kSetHelp)(
+      "file", po::value<std::vector<std::string>>(), "files to load");
   po::positional_options_description pos;
   pos.add("file", -1);
   po::variables_map vm;
@@ -60,10 +61,17 @@ int cmd_repl(const std::vector<std::string>& args) {
   if (rc >= 0) return rc;
   std::vector<std::string> files;
   if (vm.count("file")) files = vm["file"].as<std::vector<std::string>>();
+  support::Diagnostics diags;
+  std::map<std::string, syntax::SynTerm> sets;  // --set: checked when the files are loaded
+  if (int src = read_sets("repl", vm, sets, diags); src >= 0) return src;
+  if (diags.has_errors()) {
+    print_diags(diags);
+    return kFail;
+  }
 
   const bool interactive = isatty(0) != 0;
   repl::Session session(interactive && colour_stderr(), interactive);
-  if (!session.start(files)) return kFail;
+  if (!session.start(files, sets)) return kFail;
   repl::LineReader reader(interactive, interactive ? history_path() : "");
   if (interactive) {
     repl::install_sigint_handler();

@@ -56,9 +56,11 @@ bool read_file_source(const Output& out, const std::string& path, Source& src, s
 }
 
 std::shared_ptr<Model> build_model(const Output& out, const std::vector<Source>& srcs, size_t first_new,
-                                   std::vector<std::string>& redefined) {
+                                   std::vector<std::string>& redefined,
+                                   const std::map<std::string, syntax::SynTerm>& params) {
   auto m = std::make_shared<Model>();
   m->d = std::make_unique<domain::Domain>();
+  m->d->param_overrides = params;
   support::Diagnostics diags;
   domain::load_stdlib(*m->d, diags);
   domain::LoadOptions opt;
@@ -127,7 +129,7 @@ bool require_formula(const Output& out, const domain::Domain& d, T f, support::L
 
 bool apply_domain_change(Context& cx, std::vector<Source> srcs, size_t first_new, const std::vector<std::string>& what) {
   std::vector<std::string> redefined;
-  auto m = build_model(cx.out, srcs, first_new, redefined);
+  auto m = build_model(cx.out, srcs, first_new, redefined, cx.params);
   if (!m) return false;
   // Whether the new files change the model: by their clauses.
   std::string why;
@@ -155,7 +157,7 @@ bool add_declarations(Context& cx, uint32_t id, const std::vector<SynTerm>& cl, 
   }
   mark_domain_redefinitions(decls, *cx.st.model->d);
   std::vector<std::string> redefined;
-  auto m = build_model(cx.out, srcs, srcs.size() - 1, redefined);
+  auto m = build_model(cx.out, srcs, srcs.size() - 1, redefined, cx.params);
   if (!m) return false;
   std::string why = model_change(*cx.st.model->d, *m->d, added);
   std::vector<std::string> messages;

@@ -5,6 +5,7 @@
 // its belief or resets it (repl_model_change.hpp says which).
 #pragma once
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
 #include <utility>
@@ -47,8 +48,10 @@ bool read_file_source(const Output& out, const std::string& path, Source& src, s
 // Builds the model of `srcs`; diagnostics for the sources from index
 // `first_new` on (and every error) are printed, and the loader's
 // redefinitions in them are added to `redefined`. Null on error.
+// `params`: the parameter values given with repl --set.
 std::shared_ptr<Model> build_model(const Output& out, const std::vector<Source>& srcs, size_t first_new,
-                                   std::vector<std::string>& redefined);
+                                   std::vector<std::string>& redefined,
+                                   const std::map<std::string, syntax::SynTerm>& params = {});
 
 // Whether f is a formula of domain d; else reports at `loc` that `who`
 // ("bel(F)", "':watch'") needs one.

@@ -67,7 +67,8 @@ Session::Session(bool colour, bool interactive) {
   cx_.interactive = interactive;
 }
 
-bool Session::start(const std::vector<std::string>& files) {
+bool Session::start(const std::vector<std::string>& files, const std::map<std::string, syntax::SynTerm>& params) {
+  cx_.params = params;
   std::vector<Source> srcs;
   for (auto& f : files) {
     Source src;
@@ -75,7 +76,7 @@ bool Session::start(const std::vector<std::string>& files) {
     srcs.push_back(src);
   }
   std::vector<std::string> redefined;
-  auto m = build_model(cx_.out, srcs, 0, redefined);
+  auto m = build_model(cx_.out, srcs, 0, redefined, cx_.params);
   if (!m) return false;
   cx_.st.sources = std::move(srcs);
   cx_.st.model = m;

@@ -38,6 +38,9 @@ struct Context {
   Output out;
   bool interactive = false;  // on a terminal: long commands run under the fork guard
   bool exact = false;        // ':exact': weights are fractions
+  // repl --set NAME=V: parameter values of every model the session builds
+  // (Domain::param_overrides; a :reload keeps them).
+  std::map<std::string, syntax::SynTerm> params;
   uint64_t seed = 0;         // ':seed'
   bool quit = false;         // ':quit' was given
 };
@@ -77,7 +80,8 @@ class Session {
   Session(bool colour, bool interactive);
 
   // Loads the files given on the command line. False (diagnostics printed) on error.
-  bool start(const std::vector<std::string>& files);
+  // `params`: repl --set's parameter values, for every model of the session.
+  bool start(const std::vector<std::string>& files, const std::map<std::string, syntax::SynTerm>& params = {});
   // Handles one complete input (clauses ending with '.', or one meta command
   // line starting with ':'). Returns false when it reported an error.
   bool handle(const std::string& text);
