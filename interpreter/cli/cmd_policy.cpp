@@ -57,14 +57,9 @@ int cmd_policy(const std::vector<std::string>& args) {
   std::string file = vm["file"].as<std::string>();
   std::string main = vm["main"].as<std::string>();
 
-  support::Diagnostics diags;
   std::map<std::string, syntax::SynTerm> sets;  // --set: parameter values, checked when the file is loaded
-  if (int src = read_sets("policy", vm, sets, diags); src >= 0) return src;
-  if (diags.has_errors()) {
-    print_diags(diags);
-    if (format == "json") print_json_errors(diags);
-    return kFail;
-  }
+  if (int src = read_sets_or_fail("policy", vm, sets, format == "json"); src >= 0) return src;
+  support::Diagnostics diags;
   domain::Domain d;
   d.param_overrides = sets;
   if (!load_and_check(file, main, check::CheckOptions::Rp::Belief, d, diags)) {

@@ -61,13 +61,8 @@ int cmd_repl(const std::vector<std::string>& args) {
   if (rc >= 0) return rc;
   std::vector<std::string> files;
   if (vm.count("file")) files = vm["file"].as<std::vector<std::string>>();
-  support::Diagnostics diags;
   std::map<std::string, syntax::SynTerm> sets;  // --set: checked when the files are loaded
-  if (int src = read_sets("repl", vm, sets, diags); src >= 0) return src;
-  if (diags.has_errors()) {
-    print_diags(diags);
-    return kFail;
-  }
+  if (int src = read_sets_or_fail("repl", vm, sets, false); src >= 0) return src;
 
   const bool interactive = isatty(0) != 0;
   repl::Session session(interactive && colour_stderr(), interactive);

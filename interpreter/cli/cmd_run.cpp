@@ -173,14 +173,9 @@ int cmd_run(const std::vector<std::string>& args) {
   std::string main = vm["main"].as<std::string>();
 
   support::set_exact_arithmetic(vm.count("exact") > 0);
-  support::Diagnostics diags;
   std::map<std::string, syntax::SynTerm> sets;  // --set: parameter values, checked when the file is loaded
-  if (int src = read_sets("run", vm, sets, diags); src >= 0) return src;
-  if (diags.has_errors()) {
-    print_diags(diags);
-    if (format == "json") print_json_errors(diags);
-    return kFail;
-  }
+  if (int src = read_sets_or_fail("run", vm, sets, format == "json"); src >= 0) return src;
+  support::Diagnostics diags;
   domain::Domain d;
   d.param_overrides = sets;
   if (!load_and_check(file, main, check::CheckOptions::Rp::On, d, diags, ro.max_steps.has_value())) {

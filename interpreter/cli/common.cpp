@@ -4,6 +4,7 @@
 
 #include <cstdlib>
 
+#include "cli/json_error.hpp"
 #include "cli/memory_limit.hpp"
 #include "grammar/parser.hpp"
 #include "support/utf8.hpp"
@@ -234,6 +235,16 @@ int read_sets(const std::string& cmd, const po::variables_map& vm, std::map<std:
     if (parse_value("set", a.substr(eq + 1), t, diags)) sets[name] = t;
   }
   return -1;
+}
+
+int read_sets_or_fail(const std::string& cmd, const po::variables_map& vm, std::map<std::string, syntax::SynTerm>& sets,
+                      bool json) {
+  support::Diagnostics diags;
+  if (int rc = read_sets(cmd, vm, sets, diags); rc >= 0) return rc;
+  if (!diags.has_errors()) return -1;
+  print_diags(diags);
+  if (json) print_json_errors(diags);
+  return kFail;
 }
 
 }  // namespace pg::cli

@@ -70,6 +70,10 @@ bool parse_value(const std::string& what, const std::string& text, syntax::SynTe
 // code (a usage error), or -1.
 int read_sets(const std::string& cmd, const po::variables_map& vm, std::map<std::string, syntax::SynTerm>& sets,
               support::Diagnostics& diags);
+// read_sets, and a value that does not parse printed (also as JSON with
+// `json`) as exit 1: an exit code, or -1.
+int read_sets_or_fail(const std::string& cmd, const po::variables_map& vm, std::map<std::string, syntax::SynTerm>& sets,
+                      bool json);
 inline constexpr const char* kSetHelp =
     "Name=V: give parameter Name (a param/2 clause) the value V; repeatable";
 
