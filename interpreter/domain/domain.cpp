@@ -25,9 +25,7 @@ using syntax::SynTerm;
 
 std::string sig_text(Sym name, uint32_t arity) { return ast::sym_name(name) + "/" + std::to_string(arity); }
 
-Domain::Domain() : zero_(ast::number(Num(0))), bool_elems_{ast::names().t_true, ast::names().t_false} {
-  add_builtins();
-}
+Domain::Domain() : zero_(ast::number(Num(0))) { add_builtins(); }
 
 void Domain::add_builtins() {
   auto add = [&](const char* n, uint32_t arity, FluentType ty) {
@@ -108,7 +106,10 @@ DomainElems Domain::domain_elems(T d) const {
     auto it = domains.find(d->name);
     if (it != domains.end()) return DomainElems(&it->second);
     if (d->op == Op::Nil) return DomainElems(std::move(out));
-    if (ast::sym_name(d->name) == "bool") return DomainElems(&bool_elems_);
+    // (made here, not in the constructor: interning true and false there
+    // would change the order in which terms are made, so their ids, and with
+    // them the order of time points' roots and --stats)
+    if (ast::sym_name(d->name) == "bool") return DomainElems(std::vector<T>{ast::names().t_true, ast::names().t_false});
     return DomainElems();
   }
   if (ast::list_elems(d, out)) return DomainElems(std::move(out));

@@ -84,10 +84,10 @@ struct QueryDecl {
   Loc loc;
 };
 
-// The elements of a domain (Domain::domain_elems). A named domain's (and
-// bool's) are the domain's own vector, not copied at every quantifier,
-// foreach or pickBest; a list's are computed, and owned here. False when the
-// domain is unknown. A view of a named domain lasts as long as the domain
+// The elements of a domain (Domain::domain_elems). A named domain's are the
+// domain's own vector, not copied at every quantifier, foreach or pickBest;
+// bool's and a list's are computed, and owned here. False when the domain is
+// unknown. A view of a named domain lasts as long as the domain
 // is not redefined (the REPL replaces domains between commands only).
 class DomainElems {
  public:
@@ -156,7 +156,6 @@ class Domain {
   // fluent_names_ stays in step with it.
   std::unordered_map<uint64_t, FluentDecl> fluents_;
   T zero_ = nullptr;  // the number 0, interned once (the default of number fluents)
-  std::vector<T> bool_elems_;  // the elements of the domain bool: true, false
   // By symbol: the fluents of this name. Most of what the engine asks
   // fluent() about are constants and constructors (arguments of actions and
   // fluent keys), and default_value() needs only the type: both are
