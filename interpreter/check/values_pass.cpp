@@ -38,7 +38,9 @@ struct ValuesPass {
     const FluentDecl* f = fluent_of(d, fl);
     if (f && f->type == FluentType::Bool) {
       // (a boolean fluent's values are true and false: a number or another constant is a mistake)
-      const bool number = v.kind == SynKind::Number || (const_number(v) && v.kind != SynKind::Atom);
+      // (a number: a literal or constant arithmetic; an atom is a constant
+      // or a parameter, whose value the loader has checked)
+      const bool number = v.kind != SynKind::Atom && const_number(v).has_value();
       if (number || (constant_atom(v) && v.name != "true" && v.name != "false"))
         err(v, "value " + q(text(v)) + " is not true or false, but fluent " + q(text(fl)) + " is boolean");
       return;
@@ -124,7 +126,7 @@ struct ValuesPass {
       size_t ar = t.args.size();
       fluent_args(t);
       if (ar == 2 && (n == "+" || n == "-" || n == "*" || n == "/" || n == "<" || n == ">" || n == "=<" || n == ">=" ||
-                      n == "<=" || n == "mod" || n == "min" || n == "max")) {
+                      n == "<=")) {  // (the operators the names pass reads as arithmetic and comparisons)
         numeric_operand(t, t.args[0]);
         numeric_operand(t, t.args[1]);
       } else if (ar == 1 && n == "-") {
